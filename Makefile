@@ -1,0 +1,84 @@
+# meshtune build. `make run` and `make test` do everything on a fresh Debian 12
+# machine (as root): they call `make deps`, which installs only what is missing.
+CC      ?= cc
+STD      = -std=c11 -D_XOPEN_SOURCE=700
+WARN     = -Wall -Wextra -Wpedantic -Werror
+CFLAGS  ?= -O2 -g
+CPPFLAGS = -Iinclude -Isrc
+LDLIBS   = -lcyaml -lyaml -lm
+SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+
+BUILD    = build
+CORE_SRC = $(wildcard src/common/*.c src/geometry/*.c src/rating/*.c src/model/*.c src/io/*.c)
+CLI_SRC  = $(wildcard src/cli/*.c)
+TEST_SRC = $(wildcard tests/unit/test_*.c tests/e2e/test_*.c)
+HDRS     = $(wildcard include/meshtune/*.h src/*/*.h)
+
+REL_OBJ  = $(patsubst src/%.c,$(BUILD)/rel/%.o,$(CORE_SRC))
+SAN_OBJ  = $(patsubst src/%.c,$(BUILD)/san/%.o,$(CORE_SRC))
+TESTS    = $(patsubst tests/%.c,$(BUILD)/san/tests/%,$(TEST_SRC))
+
+.PHONY: all deps test run bench clean valgrind
+all: $(BUILD)/meshtune
+
+deps:
+	@sh scripts/deps.sh
+
+$(BUILD)/rel/%.o: src/%.c $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) -c $< -o $@
+
+$(BUILD)/san/%.o: src/%.c $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(STD) $(WARN) -O1 -g $(SAN) $(CPPFLAGS) -c $< -o $@
+
+$(BUILD)/libmeshtune.a: $(REL_OBJ)
+	ar rcs $@ $^
+$(BUILD)/san/libmeshtune.a: $(SAN_OBJ)
+	ar rcs $@ $^
+
+$(BUILD)/meshtune: $(CLI_SRC) $(BUILD)/libmeshtune.a $(HDRS)
+	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) $(CLI_SRC) $(BUILD)/libmeshtune.a $(LDLIBS) -o $@
+$(BUILD)/san/meshtune: $(CLI_SRC) $(BUILD)/san/libmeshtune.a $(HDRS)
+	$(CC) $(STD) $(WARN) -O1 -g $(SAN) $(CPPFLAGS) $(CLI_SRC) $(BUILD)/san/libmeshtune.a $(LDLIBS) -o $@
+
+$(BUILD)/san/tests/%: tests/%.c $(BUILD)/san/libmeshtune.a $(HDRS) tests/testutil.h
+	@mkdir -p $(dir $@)
+	$(CC) $(STD) $(WARN) -O1 -g $(SAN) $(CPPFLAGS) -Itests $< $(BUILD)/san/libmeshtune.a $(LDLIBS) -lcmocka -o $@
+
+# Every test binary runs under ASan + UBSan; the e2e tests drive the sanitizer
+# build of the binary. scripts/run-tests.sh prints each cmocka summary and a total.
+test: deps
+	@$(MAKE) --no-print-directory $(TESTS) $(BUILD)/san/meshtune
+	@MESHTUNE_BIN=$(BUILD)/san/meshtune sh scripts/run-tests.sh $(TESTS)
+
+valgrind: deps
+	@$(MAKE) --no-print-directory $(BUILD)/meshtune
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	    $(BUILD)/meshtune rate configs/wt1700.yaml > /dev/null
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	    $(BUILD)/meshtune rate configs/wt1700-redesign.yaml --format json > /dev/null
+	@for f in tests/fixtures/bad/*.yaml; do \
+	    valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	        $(BUILD)/meshtune rate $$f > /dev/null 2>&1; \
+	    rc=$$?; if [ $$rc -ne 2 ]; then echo "valgrind/exit $$rc on $$f"; exit 1; fi; \
+	done; echo "valgrind: clean on wt1700, wt1700-redesign and every bad fixture"
+
+run: deps
+	@$(MAKE) --no-print-directory $(BUILD)/meshtune
+	@mkdir -p results/wt1700
+	$(BUILD)/meshtune rate configs/wt1700.yaml --out results/wt1700
+	$(BUILD)/meshtune rate configs/wt1700-redesign.yaml --out results/wt1700-redesign
+	@echo "rating sheets: results/wt1700/rate.txt, results/wt1700/rate.json," \
+	      "results/wt1700-redesign/rate.txt"
+
+bench: deps
+	@$(MAKE) --no-print-directory $(BUILD)/bench_rate
+	@sh scripts/machine.sh
+	$(BUILD)/bench_rate
+
+$(BUILD)/bench_rate: scripts/bench_rate.c $(BUILD)/libmeshtune.a $(HDRS)
+	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) $< $(BUILD)/libmeshtune.a $(LDLIBS) -o $@
+
+clean:
+	rm -rf $(BUILD)

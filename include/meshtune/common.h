@@ -1,0 +1,47 @@
+/* meshtune common definitions: status codes and the error record every fallible
+ * function fills (DESIGN.md, "C conventions"). No I/O here; the cli prints. */
+#ifndef MESHTUNE_COMMON_H
+#define MESHTUNE_COMMON_H
+
+#include <stddef.h>
+
+typedef int mt_status;
+
+enum {
+    MT_OK = 0,
+    MT_EINVAL = -1,   /* an argument outside the domain of the formula */
+    MT_ECONFIG = -2,  /* a configuration fault (file, path, line, range set) */
+    MT_EIO = -3,      /* a file could not be read or written */
+    MT_ENOMEM = -4,
+    MT_EGEOM = -5,    /* geometry impossible (no involute, no contact...) */
+    MT_ENUMERIC = -6  /* an iteration did not converge */
+};
+
+#define MT_MSG_LEN 640
+#define MT_PATH_LEN 160
+#define MT_FILE_LEN 512
+
+typedef struct {
+    mt_status code;
+    char message[MT_MSG_LEN];   /* what is wrong, one sentence */
+    char path[MT_PATH_LEN];     /* config field path, e.g. stages[2].pinion.teeth */
+    char file[MT_FILE_LEN];     /* config file, if any */
+    int line;                   /* 1-based line in file, 0 if unknown */
+    char range[MT_MSG_LEN / 2]; /* the accepted range or values, if any */
+} mt_error;
+
+const char *mt_status_str(mt_status s);
+
+/* Clears e (may be NULL). */
+void mt_error_clear(mt_error *e);
+
+/* Sets code and printf-style message; returns code so callers can
+ * `return mt_error_set(e, MT_EINVAL, "...")`. e may be NULL. */
+mt_status mt_error_set(mt_error *e, mt_status code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* Formats the error the way the cli prints it:
+ * "FILE:LINE: PATH: MESSAGE (accepted: RANGE)". Returns buf. */
+char *mt_error_format(const mt_error *e, char *buf, size_t len);
+
+#endif

@@ -1,0 +1,67 @@
+/* Status names and the mt_error helpers (DESIGN.md, "C conventions"). */
+#include "meshtune/common.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+const char *mt_status_str(mt_status s)
+{
+    switch (s) {
+    case MT_OK: return "ok";
+    case MT_EINVAL: return "invalid argument";
+    case MT_ECONFIG: return "configuration error";
+    case MT_EIO: return "input/output error";
+    case MT_ENOMEM: return "out of memory";
+    case MT_EGEOM: return "impossible geometry";
+    case MT_ENUMERIC: return "numerical failure";
+    default: return "unknown status";
+    }
+}
+
+void mt_error_clear(mt_error *e)
+{
+    if (e)
+        memset(e, 0, sizeof *e);
+}
+
+mt_status mt_error_set(mt_error *e, mt_status code, const char *fmt, ...)
+{
+    if (e) {
+        va_list ap;
+        e->code = code;
+        va_start(ap, fmt);
+        vsnprintf(e->message, sizeof e->message, fmt, ap);
+        va_end(ap);
+    }
+    return code;
+}
+
+char *mt_error_format(const mt_error *e, char *buf, size_t len)
+{
+    size_t n = 0;
+    if (!len)
+        return buf;
+    buf[0] = '\0';
+#define APPEND(...)                                                    \
+    do {                                                               \
+        if (n < len) {                                                 \
+            int k_ = snprintf(buf + n, len - n, __VA_ARGS__);          \
+            if (k_ > 0)                                                \
+                n += (size_t)k_;                                       \
+        }                                                              \
+    } while (0)
+    if (e->file[0]) {
+        APPEND("%s", e->file);
+        if (e->line > 0)
+            APPEND(":%d", e->line);
+        APPEND(": ");
+    }
+    if (e->path[0])
+        APPEND("%s: ", e->path);
+    APPEND("%s", e->message[0] ? e->message : mt_status_str(e->code));
+    if (e->range[0])
+        APPEND(" (accepted: %s)", e->range);
+#undef APPEND
+    return buf;
+}

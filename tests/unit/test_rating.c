@@ -1,0 +1,331 @@
+/* ISO 6336 rating against published values: validation.md V5 (ISO/TR 6336-30
+ * example 1, pitting) and V6 (KISSsoft report of the NREL 5 MW stage 3, tooth root),
+ * plus limits that must hold and the rack limit of the root form. */
+#include "testutil.h"
+
+#include "meshtune/rating.h"
+
+static mt_material steel(void)
+{
+    mt_material m = {MT_TREAT_CASE_CARBURIZED, 1500e6, 430e6, 206000e6, 0.3, 7830, 0};
+    return m;
+}
+
+static mt_pair_spec v5_spec(void)
+{
+    mt_pair_spec s = {0};
+    s.m_n = 8e-3; s.alpha_n = 20 * DEG; s.beta = 15.8 * DEG;
+    mt_rack D = {1.0, 1.4, 0.39}; /* h_fP* 1.4 (validation.md V5) */
+    int z[2] = {17, 103}; double x[2] = {0.145, 0.0};
+    for (int i = 0; i < 2; i++) {
+        s.g[i].z = z[i]; s.g[i].x = x[i]; s.g[i].b = 100e-3; s.g[i].rack = D; s.g[i].x_E = NAN;
+    }
+    return s;
+}
+
+static mt_rating_input v5_input(void)
+{
+    mt_rating_input in;
+    mt_rating_input_defaults(&in);
+    in.mat[0] = in.mat[1] = steel();
+    in.T1 = 9000; in.n1 = 360; in.K_A = 1.0; in.life_h = 50000; in.nu40 = 320;
+    in.Ra[0] = in.Ra[1] = 1.0e-6; in.Rz_root[0] = in.Rz_root[1] = 10e-6;
+    in.grade = 5; in.C_a = 70e-6; in.S_Hmin = 1.0; in.S_Fmin = 1.0; in.life_limit = 0.85;
+    in.bore[0] = in.bore[1] = 0;
+    /* K_Hbeta = 1.16 is the example's value; it rests on shaft and helix data that
+     * validation.md does not give, so it is set here, and K_Fbeta is computed from it. */
+    in.K_Hbeta = 1.16;
+    return in;
+}
+
+static void v5_geometry_and_stiffness(void **st)
+{
+    (void)st;
+    mt_pair_spec s = v5_spec();
+    mt_pair_geom g; mt_error e;
+    assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+    assert_near(g.a_w * 1e3, 500.0, 0.5); /* a = 500 mm with x 0.145/0 */
+    assert_rel(g.g[0].z_n, 18.905, 1e-4);
+    assert_rel(g.g[1].z_n, 114.543, 1e-4);
+    assert_rel(g.eps_alpha, 1.5493, 1e-3);
+    assert_rel(g.eps_beta, 1.0834, 1e-3);
+    mt_rating_input in = v5_input();
+    mt_rating r;
+    assert_int_equal(mt_rate_pair(&s, &g, &in, &r, &e), MT_OK);
+    assert_rel(r.F_t, 127352, 1e-4);
+    assert_rel(r.v, 2.664, 1e-3);
+    assert_rel(r.c_th, 17.85584, 1e-3);
+    assert_rel(r.c_prime, 12.37047, 1e-3);
+    assert_rel(r.c_gamma_alpha, 17.467, 1e-3);
+    assert_rel(r.c_gamma_beta, 14.84512, 5e-3);
+    assert_rel(r.K_v, 1.003, 5e-3);
+    assert_near(r.K_Halpha, 1.0, 1e-12);
+    assert_near(r.K_Falpha, 1.0, 1e-12);
+    assert_rel(r.K_Fbeta, 1.12803, 5e-3);
+}
+
+static void v5_pitting(void **st)
+{
+    (void)st;
+    mt_pair_spec s = v5_spec();
+    mt_pair_geom g; mt_error e; mt_rating r;
+    mt_rating_input in = v5_input();
+    assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+    assert_int_equal(mt_rate_pair(&s, &g, &in, &r, &e), MT_OK);
+    assert_rel(r.Z_H, 2.39533, 1e-3);
+    assert_rel(r.Z_E, 189.81170, 1e-4);
+    assert_rel(r.Z_eps, 0.803, 5e-3);
+    assert_rel(r.Z_beta, 1.01944, 1e-4);
+    assert_near(r.Z_B, 1.0, 1e-12);
+    assert_near(r.Z_D, 1.0, 1e-12);
+    assert_rel(r.Z_L, 1.04739, 5e-3);
+    assert_rel(r.Z_v, 0.96911, 5e-3);
+    assert_rel(r.Z_R, 0.96599, 5e-3);
+    assert_near(r.Z_X, 1.0, 1e-12);
+    assert_near(r.Z_W, 1.0, 1e-12);
+    assert_rel(r.N_L[0], 1.080e9, 1e-3);
+    assert_rel(r.N_L[1], 1.783e8, 5e-3);
+    assert_rel(r.Z_NT[0], 0.91, 5e-3);
+    assert_rel(r.Z_NT[1], 0.962, 5e-3);
+    assert_rel(r.sigma_H0 * 1e-6, 1206.48, 1e-3);
+    assert_rel(r.sigma_H[0] * 1e-6, 1301.35, 5e-3);
+    assert_rel(r.sigma_H[1] * 1e-6, 1301.35, 5e-3);
+    assert_rel(r.sigma_HP[0] * 1e-6, 1338.48, 5e-3);
+    assert_rel(r.sigma_HP[1] * 1e-6, 1414.53, 5e-3);
+    assert_rel(r.S_H[0], 1.02853, 5e-3);
+    assert_rel(r.S_H[1], 1.08696, 5e-3);
+}
+
+/* V6: NREL 5 MW stage 3, KISSsoft 03/2017, ISO 6336:2006 method B. */
+static mt_pair_spec v6_spec(void)
+{
+    mt_pair_spec s = {0};
+    s.m_n = 14e-3; s.alpha_n = 20 * DEG; s.beta = 10 * DEG;
+    int z[2] = {24, 95}; double x[2] = {0.4800, 0.6691};
+    for (int i = 0; i < 2; i++) {
+        s.g[i].z = z[i]; s.g[i].x = x[i]; s.g[i].b = 360e-3; s.g[i].rack = mt_rack_iso53a();
+        s.g[i].k_mn = -0.938e-3; s.g[i].x_E = NAN;
+    }
+    s.g[0].x_E = 0.4672; /* upper generating shift: validation.md V6 notes */
+    return s;
+}
+
+static mt_rating_input v6_input(void)
+{
+    mt_rating_input in;
+    mt_rating_input_defaults(&in);
+    in.mat[0] = in.mat[1] = steel();
+    in.T1 = 40953.0; in.n1 = 1165.9; in.K_A = 1.25; in.life_h = 175200; in.nu40 = 320;
+    in.Ra[0] = in.Ra[1] = 0.8e-6; in.Rz_root[0] = in.Rz_root[1] = 20e-6;
+    in.grade = 6; in.f_pb = 15.9e-6; in.f_falpha = 22e-6; in.C_a = 2.0e-6;
+    in.S_Hmin = 1.0; in.S_Fmin = 1.56; in.life_limit = 0.85;
+    in.bore[0] = 179.10e-3; in.bore[1] = 1193.32e-3;
+    in.web_ratio = 0.25; in.rim_ratio = 5.0; /* report: C_R 0.898 (b_s/b 0.250, s_R/m_n 5.000) */
+    in.K_Hbeta = 1.150;  /* set by the user in the report */
+    in.K_Halpha = 1.069; /* a report setting (validation.md: do not test it) */
+    return in;
+}
+
+static void v6_geometry(void **st)
+{
+    (void)st;
+    mt_pair_spec s = v6_spec();
+    mt_pair_geom g; mt_error e;
+    assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+    assert_near(g.a_w * 1e3, 861.0, 0.01);
+    assert_near(g.g[0].d * 1e3, 341.183, 0.001);
+    assert_near(g.g[1].d * 1e3, 1350.517, 0.001);
+    assert_near(g.g[0].d_b * 1e3, 320.026, 0.001);
+    assert_near(g.g[1].d_b * 1e3, 1266.770, 0.001);
+    assert_near(g.g[0].d_a * 1e3, 380.747, 0.001);
+    assert_near(g.g[1].d_a * 1e3, 1395.376, 0.001);
+    assert_near(g.g[0].d_f * 1e3, 319.623, 0.001);
+    assert_near(g.g[1].d_f * 1e3, 1334.252, 0.001);
+    assert_near(g.eps_alpha, 1.46275, 0.0005);
+    assert_near(g.eps_beta, 1.421, 0.0005);
+    assert_near(g.g[0].z_n, 25.037, 0.001);
+    assert_near(g.g[1].z_n, 99.104, 0.001);
+}
+
+static void v6_root(void **st)
+{
+    (void)st;
+    mt_pair_spec s = v6_spec();
+    mt_pair_geom g; mt_error e; mt_rating r;
+    mt_rating_input in = v6_input();
+    assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+    assert_int_equal(mt_rate_pair(&s, &g, &in, &r, &e), MT_OK);
+    assert_rel(r.F_t, 240064.4, 1e-5);
+    assert_rel(r.c_prime, 13.832, 1e-3);
+    assert_rel(r.c_gamma_alpha, 18.632, 1e-3);
+    assert_near(r.C_R, 0.898, 0.0005);
+    assert_near(r.C_B, 0.975, 1e-12);
+    assert_rel(r.m_red, 0.36503, 2e-3);  /* report: mRed 0.36503 kg/mm */
+    assert_rel(r.n_E1, 2843, 2e-3);      /* report: nE1 2843 1/min */
+    assert_near(r.N_res, 0.410, 0.001);  /* report: N 0.410, subcritical */
+    assert_near(r.y_alpha, 1.2, 0.05);   /* report: yp 1.2 um */
+    assert_rel(r.K_v, 1.0913, 2e-3);
+    assert_rel(r.K_Fbeta, 1.136, 1e-3);
+    /* pinion / wheel */
+    const double YF[2] = {1.1802, 1.2413}, YS[2] = {2.2864, 2.3542};
+    const double aFen[2] = {23.89, 22.20}, hF[2] = {14.06, 16.11}, sFn[2] = {31.18, 32.75};
+    const double rhoF[2] = {5.95, 5.39}, den[2] = {369.487, 1415.619}, qs[2] = {2.620, 3.036};
+    const double sF0[2] = {117.92, 127.69}, sF[2] = {195.64, 211.85};
+    const double Yd[2] = {1.001, 1.005}, YNT[2] = {0.850, 0.870};
+    const double sFG[2] = {637.15, 654.72}, sFP[2] = {408.43, 419.69}, SF[2] = {3.26, 3.09};
+    for (int i = 0; i < 2; i++) {
+        assert_rel(r.Y_F[i], YF[i], 2e-3);
+        assert_near(r.Y_S[i], YS[i], 0.01);
+        assert_near(r.alpha_Fen[i] / DEG, aFen[i], 0.01);
+        assert_rel(r.h_Fe[i] * 1e3, hF[i], 2e-3);
+        assert_near(r.s_Fn[i] * 1e3, sFn[i], 0.01);
+        assert_near(r.rho_F[i] * 1e3, rhoF[i], 0.01);
+        assert_near(r.d_en[i] * 1e3, den[i], 0.002);
+        assert_near(r.q_s[i], qs[i], 0.002);
+        assert_rel(r.sigma_F0[i] * 1e-6, sF0[i], 3e-3);
+        assert_rel(r.sigma_F[i] * 1e-6, sF[i], 3e-3);
+        assert_near(r.Y_delta[i], Yd[i], 0.0006);
+        assert_near(r.Y_NT[i], YNT[i], 0.0006);
+        assert_rel(r.sigma_FG[i] * 1e-6, sFG[i], 1e-3);
+        assert_rel(r.sigma_FP[i] * 1e-6, sFP[i], 1e-3);
+        assert_near(r.S_F[i], SF[i], 0.01);
+        assert_near(r.Y_B[i], 1.0, 1e-12);
+    }
+    assert_near(r.Y_beta, 0.917, 0.0005);
+    assert_near(r.Y_DT, 1.0, 1e-12);
+    assert_near(r.Y_R[0], 0.957, 0.0005);
+    assert_near(r.Y_X[0], 0.910, 1e-12);
+}
+
+/* V6 note: the K_Halpha formula with f_pb 15.9 um gives 1.020. */
+static void v6_K_Halpha_formula(void **st)
+{
+    (void)st;
+    mt_pair_spec s = v6_spec();
+    mt_pair_geom g; mt_error e; mt_rating r;
+    mt_rating_input in = v6_input();
+    in.K_Halpha = NAN;
+    in.K_v = 1.092;
+    assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+    assert_int_equal(mt_rate_pair(&s, &g, &in, &r, &e), MT_OK);
+    assert_near(r.K_Halpha, 1.020, 0.0015);
+}
+
+/* Y_F falls as z rises towards the rack; Y_S stays in 1.2..2.5; the external 30 deg
+ * construction tends to the rack formulas (used for internal gears) as z_n -> inf. */
+static void root_limits(void **st)
+{
+    (void)st;
+    double prev = INFINITY;
+    for (int z = 14; z <= 150; z += 4) {
+        mt_pair_spec s = v6_spec();
+        s.g[0].x_E = NAN; s.g[0].x = 0.0; s.g[1].x = 0.0; s.g[0].k_mn = s.g[1].k_mn = 0;
+        s.g[0].z = z; s.g[1].z = z + 60;
+        s.beta = 0;
+        mt_pair_geom g; mt_error e; mt_root_form rf;
+        assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+        assert_int_equal(mt_iso6336_root_form(&g, &s, 0, &rf, &e), MT_OK);
+        assert_true(rf.Y_F < prev);
+        assert_true(rf.Y_S > 1.2 && rf.Y_S < 2.5);
+        prev = rf.Y_F;
+    }
+    for (int z = 200; z <= 2000; z += 50) { /* still falling towards the rack */
+        mt_pair_spec s = v6_spec();
+        s.g[0].x_E = NAN; s.g[0].x = 0.0; s.g[1].x = 0.0; s.g[0].k_mn = s.g[1].k_mn = 0;
+        s.g[0].z = z; s.g[1].z = z + 60; s.beta = 0;
+        mt_pair_geom g; mt_error e; mt_root_form rf;
+        assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+        assert_int_equal(mt_iso6336_root_form(&g, &s, 0, &rf, &e), MT_OK);
+        assert_true(rf.Y_F < prev);
+        prev = rf.Y_F;
+    }
+    /* rack limit of s_Fn and rho_F: ISO 53 A, alpha_n 20 */
+    double an = 20 * DEG, rho = 0.38, hf = 1.25;
+    double sfn_rack = 2 * (M_PI / 4 + (hf - rho) * tan(an) + rho / cos(an) - rho * cos(M_PI / 6));
+    mt_pair_spec s = v6_spec();
+    s.beta = 0; s.g[0].x = 0; s.g[1].x = 0; s.g[0].x_E = NAN; s.g[0].k_mn = s.g[1].k_mn = 0;
+    s.g[0].z = 20000; s.g[1].z = 20001;
+    mt_pair_geom g; mt_error e; mt_root_form rf;
+    assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+    assert_int_equal(mt_iso6336_root_form(&g, &s, 0, &rf, &e), MT_OK);
+    assert_near(rf.s_Fn / s.m_n, sfn_rack, 2e-3);
+    assert_near(rf.rho_F / s.m_n, rho, 2e-3);
+    /* hand: 2 (0.785398 + 0.316654 + 0.404387 - 0.329090) = 2.354700 */
+    assert_near(sfn_rack, 2.354700, 3e-6);
+}
+
+/* An internal gear (ring) is rated on the virtual rack (root.c header). Hand
+ * calculation for ring 103, planet 40, m_n 18, beta 7, x = 0, ISO 53 A:
+ *   alpha_t = 20.1401 deg, beta_b = 6.5776 deg, eps_alpha = 1.90951 (x = 0: alpha_wt = alpha_t)
+ *   z_n2 = 103 / (cos^2 beta_b cos beta) = 105.1526, d_n2 = 1892.746 mm
+ *   d_an2 = d_n2 - 2 m = 1856.746, d_fn2 = d_n2 + 2.5 m = 1937.746, d_bn2 = 1778.602
+ *   eps_alpha_n = 1.93525; d_en2 = 2 sqrt([sqrt(928.373^2 - 889.301^2) + pi 18 cos20 0.93525]^2 + 889.301^2)
+ *          = 1887.668 mm
+ *   w0 = 18 (pi/4 + 1.25 tan 20) = 22.3267, rho = 6.84: s_Fn2 = 42.3846 mm
+ *   u_L = (1937.746 - 1887.668)/2 = 25.0388, h_Fe2 = 25.0388 - (22.3267 - 9.1133) 0.36397 - 3.42 = 16.8097
+ *   Y_F = 6 (16.8097/18) / (42.3846/18)^2 = 1.01057; L = 2.52145, q_s = 3.09829, Y_S = 2.60308 */
+static void internal_gear_root(void **st)
+{
+    (void)st;
+    mt_pair_spec s = {0};
+    s.m_n = 18e-3; s.alpha_n = 20 * DEG; s.beta = 7 * DEG;
+    s.g[0].z = 40; s.g[1].z = -103;
+    for (int i = 0; i < 2; i++) {
+        s.g[i].b = 0.42; s.g[i].rack = mt_rack_iso53a(); s.g[i].x_E = NAN;
+    }
+    mt_pair_geom g; mt_error e; mt_root_form p, q;
+    assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+    assert_int_equal(mt_iso6336_root_form(&g, &s, 0, &p, &e), MT_OK);
+    assert_int_equal(mt_iso6336_root_form(&g, &s, 1, &q, &e), MT_OK);
+    assert_near(q.d_en * 1e3, 1887.668, 0.002);
+    assert_near(q.s_Fn * 1e3, 42.3846, 0.0002);
+    assert_near(q.h_Fe * 1e3, 16.8097, 0.0002);
+    assert_near(q.Y_F, 1.01057, 2e-5);
+    assert_near(q.Y_S, 2.60308, 2e-5);
+    assert_near(q.rho_F, 0.38 * 18e-3, 1e-12);
+    assert_near(q.alpha_Fen, 20 * DEG, 1e-15);
+}
+
+/* Life factor curves at their corners (ISO 6336-2/-3 tables). */
+static void life_factors(void **st)
+{
+    (void)st;
+    assert_near(mt_iso6336_Z_NT(MT_TREAT_CASE_CARBURIZED, 1e4, 0.85), 1.6, 1e-12);
+    assert_near(mt_iso6336_Z_NT(MT_TREAT_CASE_CARBURIZED, 5e7, 0.85), 1.0, 1e-12);
+    assert_near(mt_iso6336_Z_NT(MT_TREAT_CASE_CARBURIZED, 1e10, 0.85), 0.85, 1e-12);
+    assert_near(mt_iso6336_Z_NT(MT_TREAT_CASE_CARBURIZED, 1e12, 1.0), 1.0, 1e-12);
+    assert_near(mt_iso6336_Y_NT(MT_TREAT_CASE_CARBURIZED, 1e3, 0.85), 2.5, 1e-12);
+    assert_near(mt_iso6336_Y_NT(MT_TREAT_CASE_CARBURIZED, 3e6, 0.85), 1.0, 1e-12);
+    /* geometric midpoint in log-log: sqrt(1e3 * 3e6) cycles gives sqrt(2.5) */
+    assert_near(mt_iso6336_Y_NT(MT_TREAT_CASE_CARBURIZED, sqrt(3e9), 0.85), sqrt(2.5), 1e-12);
+    assert_near(mt_iso6336_Z_NT(MT_TREAT_NITRIDED, 2e6, 0.85), 1.0, 1e-12);
+    assert_near(mt_iso6336_Y_NT(MT_TREAT_THROUGH_HARDENED, 1e4, 0.85), 2.5, 1e-12);
+}
+
+/* ISO 1328-1:1995 tolerances for V6's gears: f_falpha Q6 18/22 um (the report prints
+ * f_falphaT 18/22), single pitch Q6 14/17 um by hand:
+ * pinion d 341 in (280, 560] -> 395.98, m 14 in (10, 16] -> 12.649:
+ * 0.3 (12.649 + 0.4 * 19.899) + 4 = 10.183, * sqrt 2 = 14.40 -> 14. */
+static void iso1328(void **st)
+{
+    (void)st;
+    assert_near(mt_iso1328_ffalpha(6, 14e-3, 341.183e-3) * 1e6, 18.0, 1e-9);
+    assert_near(mt_iso1328_ffalpha(6, 14e-3, 1350.517e-3) * 1e6, 22.0, 1e-9);
+    assert_near(mt_iso1328_fpt(6, 14e-3, 341.183e-3) * 1e6, 14.0, 1e-9);
+    assert_near(mt_iso1328_fpt(6, 14e-3, 1350.517e-3) * 1e6, 17.0, 1e-9);
+    /* Q5 fallbacks below 10 um round to 0.5: f_fa(m 2.5 -> sqrt(7), d 40 -> sqrt(1000)):
+     * 2.5 * 1.6266 + 0.17 * 5.6234 + 0.5 = 5.5225 -> 5.5 */
+    assert_near(mt_iso1328_ffalpha(5, 2.5e-3, 40e-3) * 1e6, 5.5, 1e-9);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(v5_geometry_and_stiffness), cmocka_unit_test(v5_pitting),
+        cmocka_unit_test(v6_geometry),               cmocka_unit_test(v6_root),
+        cmocka_unit_test(v6_K_Halpha_formula),       cmocka_unit_test(root_limits),
+        cmocka_unit_test(internal_gear_root),        cmocka_unit_test(life_factors),
+        cmocka_unit_test(iso1328),
+    };
+    return cmocka_run_group_tests_name("rating", tests, NULL, NULL);
+}
