@@ -40,6 +40,9 @@ void mt_error_clear(mt_error *e);
 mt_status mt_error_set(mt_error *e, mt_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Puts PREFIX before the message (truncating at the buffer's end). */
+void mt_error_prefix(mt_error *e, const char *prefix);
+
 /* Formats the error the way the cli prints it:
  * "FILE:LINE: PATH: MESSAGE (accepted: RANGE)". Returns buf. */
 char *mt_error_format(const mt_error *e, char *buf, size_t len);

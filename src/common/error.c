@@ -65,3 +65,21 @@ char *mt_error_format(const mt_error *e, char *buf, size_t len)
 #undef APPEND
     return buf;
 }
+
+void mt_error_prefix(mt_error *e, const char *prefix)
+{
+    if (!e)
+        return;
+    char old[MT_MSG_LEN];
+    memcpy(old, e->message, sizeof old);
+    size_t p = strlen(prefix);
+    if (p >= sizeof e->message)
+        p = sizeof e->message - 1;
+    memcpy(e->message, prefix, p);
+    size_t rest = sizeof e->message - 1 - p;
+    size_t o = strnlen(old, sizeof old);
+    if (o > rest)
+        o = rest;
+    memcpy(e->message + p, old, o);
+    e->message[p + o] = '\0';
+}

@@ -1,0 +1,94 @@
+# meshtune gearbox description: the seed paper's 1.7 MW gearbox with its redesigned HSS pair
+# 22/90, m_n 9 mm, helix 25 deg, x 0.3361 / 0.1062 at the same 560 mm centre distance
+# (Tables 6, 7). Everything else as in wt1700.yaml.
+# ("Research on gearbox dynamic design methodology based on modal optimization"),
+# two planetary stages (3 planets each) and one parallel helical stage (HSS).
+# Paper data: power, speeds, HSS pair 31/127 (Tables 1, 5, 6). Every value marked
+# ASSUMED is not printed in the paper; it was chosen so that ratios, assembly and
+# neighbour conditions hold and the stresses are plausible for 1.7 MW
+# (../shared/reference/paper-case.md, "Assumed data").
+# Units are in the key names; shifts, rack coefficients and ratios are in units of m_n.
+name: wt1700-redesign
+description: 1.7 MW wind turbine gearbox, redesigned HSS pair 22/90 (seed paper)
+
+operating:
+  power_kW: 1700                 # Table 1
+  speed_reference: output        # the speeds below are HSS / generator speeds
+  rated_speed_rpm: 1810          # Table 5
+  min_speed_rpm: 1030            # cut-in, Table 5
+  max_speed_rpm: 2040            # cut-out / maximum, Table 5
+  application_factor: 1.25       # ASSUMED K_A
+  life_h: 175200                 # ASSUMED: 20 years
+  profile:                       # ASSUMED: Weibull wind through the speed schedule
+    weibull: {scale_m_per_s: 8.5, shape: 2.0}
+    wind_schedule: {cut_in_m_per_s: 3.5, rated_m_per_s: 11.0, cut_out_m_per_s: 25.0}
+
+lubricant:
+  viscosity_40C_mm2_per_s: 320   # ASSUMED: ISO VG 320, usual for wind gearboxes
+
+strength:
+  S_Hmin: 1.25                   # ASSUMED: values commonly used for wind gearboxes
+  S_Fmin: 1.56
+  life_factor_limit: 0.85        # ISO 6336 "normal" material quality
+
+materials:
+  - name: 18CrNiMo7-6            # ASSUMED: case carburized, ISO 6336-5 MQ
+    treatment: case_carburized
+    sigma_Hlim_MPa: 1500
+    sigma_Flim_MPa: 430
+    youngs_modulus_MPa: 206000
+    poisson_ratio: 0.3
+    density_kg_per_m3: 7850
+
+rotor: {inertia_kg_m2: 6.0e6}                   # ASSUMED
+main_shaft: {stiffness_N_m_per_rad: 2.5e8}      # ASSUMED
+generator: {inertia_kg_m2: 120}                 # ASSUMED
+hss_coupling: {stiffness_N_m_per_rad: 3.0e5}    # ASSUMED
+
+stages:                          # from the rotor to the generator
+  - name: planetary1             # ASSUMED stage data (paper-case.md)
+    type: planetary              # ring fixed, carrier in, sun out
+    planets: 3
+    module_mm: 18
+    pressure_angle_deg: 20
+    helix_deg: 7
+    accuracy_grade: 6            # ASSUMED ISO 1328-1 grade
+    sun:    {teeth: 23, shift: 0.0, face_width_mm: 420, material: 18CrNiMo7-6,
+             flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}
+    planet: {teeth: 40, shift: 0.0, face_width_mm: 420, material: 18CrNiMo7-6,
+             flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}
+    ring:   {teeth: 103, shift: 0.0, face_width_mm: 420, material: 18CrNiMo7-6,
+             flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}
+    carrier: {mass_kg: 4200, inertia_kg_m2: 2600}
+    bearings: {sun_N_per_m: 1.0e9, planet_N_per_m: 2.0e9, carrier_N_per_m: 5.0e9}
+    output_shaft_stiffness_N_m_per_rad: 5.0e7   # sun 1 -> carrier 2
+
+  - name: planetary2             # ASSUMED stage data (paper-case.md)
+    type: planetary
+    planets: 3
+    module_mm: 10
+    pressure_angle_deg: 20
+    helix_deg: 7
+    accuracy_grade: 6
+    sun:    {teeth: 25, shift: 0.0, face_width_mm: 260, material: 18CrNiMo7-6,
+             flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}
+    planet: {teeth: 38, shift: 0.0, face_width_mm: 260, material: 18CrNiMo7-6,
+             flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}
+    ring:   {teeth: 101, shift: 0.0, face_width_mm: 260, material: 18CrNiMo7-6,
+             flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}
+    carrier: {mass_kg: 1500, inertia_kg_m2: 420}
+    bearings: {sun_N_per_m: 1.0e9, planet_N_per_m: 2.0e9, carrier_N_per_m: 5.0e9}
+    output_shaft_stiffness_N_m_per_rad: 1.0e7   # sun 2 -> HSS wheel
+
+  - name: hss                    # the paper's redesigned HSS pair, Tables 6 and 7
+    type: parallel               # wheel driven by stage 2, pinion drives the generator
+    module_mm: 9
+    pressure_angle_deg: 20       # standard; the paper does not print it
+    helix_deg: 25
+    centre_distance_mm: 560.0    # Table 6
+    accuracy_grade: 6            # ASSUMED
+    pinion: {teeth: 22, shift: 0.3361, face_width_mm: 180, material: 18CrNiMo7-6,
+             flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}   # b ASSUMED
+    wheel:  {teeth: 90, shift: 0.1062, face_width_mm: 180, material: 18CrNiMo7-6,
+             flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}
+    bearings: {pinion_N_per_m: 1.5e9, wheel_N_per_m: 1.5e9}

@@ -1,0 +1,725 @@
+/* The gearbox config: libcyaml schema, strict pre-check (yamlcheck.c), range checks
+ * with the accepted range in every message, and the one conversion to SI units.
+ * The format is documented in README.md ("Config format"); keys carry their unit
+ * (DESIGN.md). Tooth counts of a ring are given positive; the geometry layer's
+ * negative internal count (ISO 21771) is formed in the model. */
+#include "meshtune/io.h"
+
+#include <cyaml/cyaml.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "yamlcheck.h"
+
+/* ---- raw structures, as the YAML spells them ---- */
+typedef struct { double *addendum, *dedendum, *root_radius; } raw_rack;
+typedef struct {
+    int teeth;
+    double *shift, face_width_mm;
+    char *material;
+    double *bore_mm, *tip_alteration_mm, *thickness_allowance_mm, *flank_roughness_Ra_um,
+        *root_roughness_Rz_um, *mass_kg, *inertia_kg_m2, *web_width_ratio, *rim_thickness_ratio;
+} raw_gear;
+typedef struct { double *K_v, *K_Hbeta, *K_Halpha; } raw_factors;
+typedef struct { double *f_pb_um, *f_falpha_um, *f_Hbeta_um; } raw_dev;
+typedef struct { double mass_kg, inertia_kg_m2; } raw_carrier;
+typedef struct { double *sun_N_per_m, *planet_N_per_m, *carrier_N_per_m, *pinion_N_per_m, *wheel_N_per_m; } raw_bearings;
+typedef struct {
+    char *name;
+    int type;
+    int *planets;
+    double module_mm, *pressure_angle_deg, helix_deg;
+    raw_rack *basic_rack;
+    int *accuracy_grade;
+    double *tip_relief_um, *centre_distance_mm, *centre_distance_tolerance_mm, *load_sharing_factor;
+    raw_factors *factors;
+    raw_dev *deviations;
+    raw_gear *pinion, *wheel, *sun, *planet, *ring;
+    raw_carrier *carrier;
+    raw_bearings *bearings;
+    double *output_shaft_stiffness_N_m_per_rad;
+} raw_stage;
+typedef struct { double speed_rpm, share; } raw_bin;
+typedef struct { double scale_m_per_s, shape; } raw_weibull;
+typedef struct { double cut_in_m_per_s, rated_m_per_s, cut_out_m_per_s; } raw_schedule;
+typedef struct {
+    raw_bin *histogram;
+    unsigned histogram_count;
+    raw_weibull *weibull;
+    raw_schedule *wind_schedule;
+} raw_profile;
+typedef struct {
+    double power_kW;
+    int *speed_reference;
+    double rated_speed_rpm, min_speed_rpm, max_speed_rpm, application_factor, life_h;
+    raw_profile *profile;
+} raw_operating;
+typedef struct { double viscosity_40C_mm2_per_s; } raw_lub;
+typedef struct { double *S_Hmin, *S_Fmin, *life_factor_limit; } raw_strength;
+typedef struct {
+    char *name;
+    int treatment;
+    double sigma_Hlim_MPa, sigma_Flim_MPa, youngs_modulus_MPa, poisson_ratio, density_kg_per_m3;
+    double *slip_layer_mm;
+} raw_material;
+typedef struct { double inertia_kg_m2; } raw_inertia;
+typedef struct { double stiffness_N_m_per_rad; } raw_spring;
+typedef struct { char *file, *label; double *window_min_hz, *window_max_hz; } raw_ext;
+typedef struct {
+    double *ratio_tolerance, *helix_min_deg, *helix_max_deg, *min_tip_thickness, *min_contact_ratio,
+        *min_overlap_ratio, *sliding_tolerance, *required_margin;
+    int *teeth_min, *teeth_max, *harmonics, *hunting_tooth;
+    double *module_series_mm;
+    unsigned module_series_mm_count;
+} raw_search;
+typedef struct {
+    char *name, *description;
+    raw_operating operating;
+    raw_lub lubricant;
+    raw_strength *strength;
+    raw_material *materials;
+    unsigned materials_count;
+    raw_inertia *rotor, *generator;
+    raw_spring *main_shaft, *hss_coupling;
+    raw_stage *stages;
+    unsigned stages_count;
+    raw_ext *external_modes;
+    unsigned external_modes_count;
+    raw_search *search;
+} raw_config;
+
+/* ---- schema ---- */
+#define OPT CYAML_FLAG_OPTIONAL
+#define FLT(k, S, m) CYAML_FIELD_FLOAT(k, CYAML_FLAG_DEFAULT, S, m)
+#define OFLT(k, S, m) CYAML_FIELD_FLOAT_PTR(k, OPT, S, m)
+#define OINT(k, S, m) CYAML_FIELD_INT_PTR(k, OPT, S, m)
+
+static const cyaml_schema_field_t rack_f[] = {
+    OFLT("addendum", raw_rack, addendum), OFLT("dedendum", raw_rack, dedendum),
+    OFLT("root_radius", raw_rack, root_radius), CYAML_FIELD_END};
+static const cyaml_schema_field_t gear_f[] = {
+    CYAML_FIELD_INT("teeth", CYAML_FLAG_DEFAULT, raw_gear, teeth),
+    OFLT("shift", raw_gear, shift),
+    FLT("face_width_mm", raw_gear, face_width_mm),
+    CYAML_FIELD_STRING_PTR("material", CYAML_FLAG_POINTER, raw_gear, material, 1, MT_NAME_LEN - 1),
+    OFLT("bore_mm", raw_gear, bore_mm),
+    OFLT("tip_alteration_mm", raw_gear, tip_alteration_mm),
+    OFLT("thickness_allowance_mm", raw_gear, thickness_allowance_mm),
+    OFLT("flank_roughness_Ra_um", raw_gear, flank_roughness_Ra_um),
+    OFLT("root_roughness_Rz_um", raw_gear, root_roughness_Rz_um),
+    OFLT("mass_kg", raw_gear, mass_kg),
+    OFLT("inertia_kg_m2", raw_gear, inertia_kg_m2),
+    OFLT("web_width_ratio", raw_gear, web_width_ratio),
+    OFLT("rim_thickness_ratio", raw_gear, rim_thickness_ratio),
+    CYAML_FIELD_END};
+static const cyaml_schema_field_t factors_f[] = {
+    OFLT("K_v", raw_factors, K_v), OFLT("K_Hbeta", raw_factors, K_Hbeta),
+    OFLT("K_Halpha", raw_factors, K_Halpha), CYAML_FIELD_END};
+static const cyaml_schema_field_t dev_f[] = {
+    OFLT("f_pb_um", raw_dev, f_pb_um), OFLT("f_falpha_um", raw_dev, f_falpha_um),
+    OFLT("f_Hbeta_um", raw_dev, f_Hbeta_um), CYAML_FIELD_END};
+static const cyaml_schema_field_t carrier_f[] = {
+    FLT("mass_kg", raw_carrier, mass_kg), FLT("inertia_kg_m2", raw_carrier, inertia_kg_m2),
+    CYAML_FIELD_END};
+static const cyaml_schema_field_t bearings_f[] = {
+    OFLT("sun_N_per_m", raw_bearings, sun_N_per_m), OFLT("planet_N_per_m", raw_bearings, planet_N_per_m),
+    OFLT("carrier_N_per_m", raw_bearings, carrier_N_per_m),
+    OFLT("pinion_N_per_m", raw_bearings, pinion_N_per_m), OFLT("wheel_N_per_m", raw_bearings, wheel_N_per_m),
+    CYAML_FIELD_END};
+static const cyaml_strval_t stage_types[] = {{"parallel", MT_STAGE_PARALLEL}, {"planetary", MT_STAGE_PLANETARY}};
+static const cyaml_schema_field_t stage_f[] = {
+    CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_stage, name, 1, MT_NAME_LEN - 1),
+    CYAML_FIELD_ENUM("type", CYAML_FLAG_STRICT, raw_stage, type, stage_types, 2),
+    OINT("planets", raw_stage, planets),
+    FLT("module_mm", raw_stage, module_mm),
+    OFLT("pressure_angle_deg", raw_stage, pressure_angle_deg),
+    FLT("helix_deg", raw_stage, helix_deg),
+    CYAML_FIELD_MAPPING_PTR("basic_rack", OPT, raw_stage, basic_rack, rack_f),
+    OINT("accuracy_grade", raw_stage, accuracy_grade),
+    OFLT("tip_relief_um", raw_stage, tip_relief_um),
+    OFLT("centre_distance_mm", raw_stage, centre_distance_mm),
+    OFLT("centre_distance_tolerance_mm", raw_stage, centre_distance_tolerance_mm),
+    OFLT("load_sharing_factor", raw_stage, load_sharing_factor),
+    CYAML_FIELD_MAPPING_PTR("factors", OPT, raw_stage, factors, factors_f),
+    CYAML_FIELD_MAPPING_PTR("deviations", OPT, raw_stage, deviations, dev_f),
+    CYAML_FIELD_MAPPING_PTR("pinion", OPT, raw_stage, pinion, gear_f),
+    CYAML_FIELD_MAPPING_PTR("wheel", OPT, raw_stage, wheel, gear_f),
+    CYAML_FIELD_MAPPING_PTR("sun", OPT, raw_stage, sun, gear_f),
+    CYAML_FIELD_MAPPING_PTR("planet", OPT, raw_stage, planet, gear_f),
+    CYAML_FIELD_MAPPING_PTR("ring", OPT, raw_stage, ring, gear_f),
+    CYAML_FIELD_MAPPING_PTR("carrier", OPT, raw_stage, carrier, carrier_f),
+    CYAML_FIELD_MAPPING_PTR("bearings", OPT, raw_stage, bearings, bearings_f),
+    OFLT("output_shaft_stiffness_N_m_per_rad", raw_stage, output_shaft_stiffness_N_m_per_rad),
+    CYAML_FIELD_END};
+static const cyaml_schema_value_t stage_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_stage, stage_f)};
+static const cyaml_schema_field_t bin_f[] = {
+    FLT("speed_rpm", raw_bin, speed_rpm), FLT("share", raw_bin, share), CYAML_FIELD_END};
+static const cyaml_schema_value_t bin_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_bin, bin_f)};
+static const cyaml_schema_field_t weibull_f[] = {
+    FLT("scale_m_per_s", raw_weibull, scale_m_per_s), FLT("shape", raw_weibull, shape), CYAML_FIELD_END};
+static const cyaml_schema_field_t schedule_f[] = {
+    FLT("cut_in_m_per_s", raw_schedule, cut_in_m_per_s), FLT("rated_m_per_s", raw_schedule, rated_m_per_s),
+    FLT("cut_out_m_per_s", raw_schedule, cut_out_m_per_s), CYAML_FIELD_END};
+static const cyaml_schema_field_t profile_f[] = {
+    CYAML_FIELD_SEQUENCE("histogram", CYAML_FLAG_POINTER | OPT, raw_profile, histogram, &bin_v, 1,
+                         MT_MAX_PROFILE_BINS),
+    CYAML_FIELD_MAPPING_PTR("weibull", OPT, raw_profile, weibull, weibull_f),
+    CYAML_FIELD_MAPPING_PTR("wind_schedule", OPT, raw_profile, wind_schedule, schedule_f),
+    CYAML_FIELD_END};
+static const cyaml_strval_t refs[] = {{"output", MT_REF_OUTPUT}, {"input", MT_REF_INPUT}};
+static const cyaml_schema_field_t operating_f[] = {
+    FLT("power_kW", raw_operating, power_kW),
+    CYAML_FIELD_ENUM_PTR("speed_reference", CYAML_FLAG_STRICT | OPT, raw_operating, speed_reference, refs, 2),
+    FLT("rated_speed_rpm", raw_operating, rated_speed_rpm),
+    FLT("min_speed_rpm", raw_operating, min_speed_rpm),
+    FLT("max_speed_rpm", raw_operating, max_speed_rpm),
+    FLT("application_factor", raw_operating, application_factor),
+    FLT("life_h", raw_operating, life_h),
+    CYAML_FIELD_MAPPING_PTR("profile", OPT, raw_operating, profile, profile_f),
+    CYAML_FIELD_END};
+static const cyaml_schema_field_t lub_f[] = {
+    FLT("viscosity_40C_mm2_per_s", raw_lub, viscosity_40C_mm2_per_s), CYAML_FIELD_END};
+static const cyaml_schema_field_t strength_f[] = {
+    OFLT("S_Hmin", raw_strength, S_Hmin), OFLT("S_Fmin", raw_strength, S_Fmin),
+    OFLT("life_factor_limit", raw_strength, life_factor_limit), CYAML_FIELD_END};
+static const cyaml_strval_t treatments[] = {{"case_carburized", MT_TREAT_CASE_CARBURIZED},
+                                            {"through_hardened", MT_TREAT_THROUGH_HARDENED},
+                                            {"nitrided", MT_TREAT_NITRIDED}};
+static const cyaml_schema_field_t material_f[] = {
+    CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_material, name, 1, MT_NAME_LEN - 1),
+    CYAML_FIELD_ENUM("treatment", CYAML_FLAG_STRICT, raw_material, treatment, treatments, 3),
+    FLT("sigma_Hlim_MPa", raw_material, sigma_Hlim_MPa),
+    FLT("sigma_Flim_MPa", raw_material, sigma_Flim_MPa),
+    FLT("youngs_modulus_MPa", raw_material, youngs_modulus_MPa),
+    FLT("poisson_ratio", raw_material, poisson_ratio),
+    FLT("density_kg_per_m3", raw_material, density_kg_per_m3),
+    OFLT("slip_layer_mm", raw_material, slip_layer_mm),
+    CYAML_FIELD_END};
+static const cyaml_schema_value_t material_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_material, material_f)};
+static const cyaml_schema_field_t inertia_f[] = {FLT("inertia_kg_m2", raw_inertia, inertia_kg_m2), CYAML_FIELD_END};
+static const cyaml_schema_field_t spring_f[] = {
+    FLT("stiffness_N_m_per_rad", raw_spring, stiffness_N_m_per_rad), CYAML_FIELD_END};
+static const cyaml_schema_field_t ext_f[] = {
+    CYAML_FIELD_STRING_PTR("file", CYAML_FLAG_POINTER, raw_ext, file, 1, MT_FILE_LEN - 1),
+    CYAML_FIELD_STRING_PTR("label", CYAML_FLAG_POINTER | OPT, raw_ext, label, 1, MT_NAME_LEN - 1),
+    OFLT("window_min_hz", raw_ext, window_min_hz), OFLT("window_max_hz", raw_ext, window_max_hz),
+    CYAML_FIELD_END};
+static const cyaml_schema_value_t ext_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_ext, ext_f)};
+static const cyaml_schema_value_t float_v = {CYAML_VALUE_FLOAT(CYAML_FLAG_DEFAULT, double)};
+static const cyaml_strval_t hunting[] = {{"warn", MT_HUNT_WARN}, {"penalize", MT_HUNT_PENALIZE},
+                                         {"require", MT_HUNT_REQUIRE}};
+static const cyaml_schema_field_t search_f[] = {
+    OFLT("ratio_tolerance", raw_search, ratio_tolerance),
+    OFLT("helix_min_deg", raw_search, helix_min_deg), OFLT("helix_max_deg", raw_search, helix_max_deg),
+    OFLT("min_tip_thickness", raw_search, min_tip_thickness),
+    OFLT("min_contact_ratio", raw_search, min_contact_ratio),
+    OFLT("min_overlap_ratio", raw_search, min_overlap_ratio),
+    OFLT("sliding_tolerance", raw_search, sliding_tolerance),
+    OFLT("required_margin", raw_search, required_margin),
+    OINT("teeth_min", raw_search, teeth_min), OINT("teeth_max", raw_search, teeth_max),
+    OINT("harmonics", raw_search, harmonics),
+    CYAML_FIELD_ENUM_PTR("hunting_tooth", CYAML_FLAG_STRICT | OPT, raw_search, hunting_tooth, hunting, 3),
+    CYAML_FIELD_SEQUENCE("module_series_mm", CYAML_FLAG_POINTER | OPT, raw_search, module_series_mm,
+                         &float_v, 1, MT_MAX_MODULES),
+    CYAML_FIELD_END};
+static const cyaml_schema_field_t top_f[] = {
+    CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_config, name, 1, MT_NAME_LEN - 1),
+    CYAML_FIELD_STRING_PTR("description", CYAML_FLAG_POINTER | OPT, raw_config, description, 0, 255),
+    CYAML_FIELD_MAPPING("operating", CYAML_FLAG_DEFAULT, raw_config, operating, operating_f),
+    CYAML_FIELD_MAPPING("lubricant", CYAML_FLAG_DEFAULT, raw_config, lubricant, lub_f),
+    CYAML_FIELD_MAPPING_PTR("strength", OPT, raw_config, strength, strength_f),
+    CYAML_FIELD_SEQUENCE("materials", CYAML_FLAG_POINTER, raw_config, materials, &material_v, 1,
+                         MT_MAX_MATERIALS),
+    CYAML_FIELD_MAPPING_PTR("rotor", OPT, raw_config, rotor, inertia_f),
+    CYAML_FIELD_MAPPING_PTR("main_shaft", OPT, raw_config, main_shaft, spring_f),
+    CYAML_FIELD_MAPPING_PTR("generator", OPT, raw_config, generator, inertia_f),
+    CYAML_FIELD_MAPPING_PTR("hss_coupling", OPT, raw_config, hss_coupling, spring_f),
+    CYAML_FIELD_SEQUENCE("stages", CYAML_FLAG_POINTER, raw_config, stages, &stage_v, 1, MT_MAX_STAGES),
+    CYAML_FIELD_SEQUENCE("external_modes", CYAML_FLAG_POINTER | OPT, raw_config, external_modes, &ext_v, 1,
+                         MT_MAX_EXT_SOURCES),
+    CYAML_FIELD_MAPPING_PTR("search", OPT, raw_config, search, search_f),
+    CYAML_FIELD_END};
+static const cyaml_schema_value_t top_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_config, top_f)};
+
+/* ---- checks ---- */
+typedef struct {
+    const char *file;
+    const yc_linemap *map;
+    mt_error *err;
+} ctx;
+
+static mt_status bad(ctx *c, const char *path, const char *range, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+static mt_status bad(ctx *c, const char *path, const char *range, const char *fmt, ...)
+{
+    mt_error *e = c->err;
+    if (!e)
+        return MT_ECONFIG;
+    va_list ap;
+    e->code = MT_ECONFIG;
+    va_start(ap, fmt);
+    vsnprintf(e->message, sizeof e->message, fmt, ap);
+    va_end(ap);
+    snprintf(e->file, sizeof e->file, "%s", c->file);
+    snprintf(e->path, sizeof e->path, "%s", path);
+    snprintf(e->range, sizeof e->range, "%s", range ? range : "");
+    e->line = yc_line(c->map, path);
+    return MT_ECONFIG;
+}
+
+/* v within [lo, hi] (open ends where asked), else an error with the range. */
+static mt_status rng(ctx *c, const char *path, double v, double lo, int lo_open, double hi, int hi_open,
+                     const char *unit)
+{
+    if ((lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi))
+        return MT_OK;
+    char r[128];
+    snprintf(r, sizeof r, "%s%g to %g%s%s%s", lo_open ? "above " : "", lo, hi, hi_open ? " (exclusive)" : "",
+             *unit ? " " : "", unit);
+    if (v < 0 && lo >= 0)
+        return bad(c, path, r, "%g is negative", v);
+    return bad(c, path, r, "%g is out of range", v);
+}
+
+#define P(...) (snprintf(path, sizeof path, __VA_ARGS__), path)
+#define CHK(x) do { mt_status s_ = (x); if (s_) return s_; } while (0)
+
+static int find_material(const mt_gearbox *gb, const char *name)
+{
+    for (int i = 0; i < gb->n_materials; i++)
+        if (strcmp(gb->materials[i].name, name) == 0)
+            return i;
+    return -1;
+}
+
+static mt_status conv_gear(ctx *c, const mt_gearbox *gb, const raw_stage *rs, const raw_gear *g,
+                           const char *base, int ring, mt_gear_cfg *o)
+{
+    char path[MT_PATH_LEN];
+    double mn = rs->module_mm;
+    CHK(rng(c, P("%s.teeth", base), g->teeth, ring ? 20 : 5, 0, 1000, 0, "teeth"));
+    o->teeth = g->teeth;
+    o->x = g->shift ? *g->shift : 0.0;
+    CHK(rng(c, P("%s.shift", base), o->x, -1.5, 0, 2.5, 0, ""));
+    CHK(rng(c, P("%s.face_width_mm", base), g->face_width_mm, 0, 1, 5000, 0, "mm"));
+    o->b = g->face_width_mm * 1e-3;
+    o->material = find_material(gb, g->material);
+    if (o->material < 0) {
+        char r[MT_MSG_LEN / 2] = "";
+        size_t u = 0;
+        for (int i = 0; i < gb->n_materials; i++) {
+            int k = snprintf(r + u, sizeof r - u, "%s%s", i ? ", " : "", gb->materials[i].name);
+            if (k > 0 && (size_t)k < sizeof r - u)
+                u += (size_t)k;
+        }
+        return bad(c, P("%s.material", base), r, "unknown material '%s'", g->material);
+    }
+    o->bore = 0;
+    if (g->bore_mm) {
+        CHK(rng(c, P("%s.bore_mm", base), *g->bore_mm, 0, 0, 1e4, 0, "mm"));
+        if (ring && *g->bore_mm > 0)
+            return bad(c, path, "0 (a ring has no bore)", "a ring gear has no bore");
+        o->bore = *g->bore_mm * 1e-3;
+    }
+    o->k_mn = 0;
+    if (g->tip_alteration_mm) {
+        CHK(rng(c, P("%s.tip_alteration_mm", base), *g->tip_alteration_mm, -mn, 0, 0.5 * mn, 0,
+                "mm (-m_n to 0.5 m_n)"));
+        o->k_mn = *g->tip_alteration_mm * 1e-3;
+    }
+    o->A_sne = 0;
+    if (g->thickness_allowance_mm) {
+        CHK(rng(c, P("%s.thickness_allowance_mm", base), *g->thickness_allowance_mm, -0.2 * mn, 0, 0, 0,
+                "mm (-0.2 m_n to 0)"));
+        o->A_sne = *g->thickness_allowance_mm * 1e-3;
+    }
+    o->Ra = 0.8e-6;
+    if (g->flank_roughness_Ra_um) {
+        CHK(rng(c, P("%s.flank_roughness_Ra_um", base), *g->flank_roughness_Ra_um, 0.02, 0, 10, 0, "um"));
+        o->Ra = *g->flank_roughness_Ra_um * 1e-6;
+    }
+    o->Rz_root = 10e-6;
+    if (g->root_roughness_Rz_um) {
+        CHK(rng(c, P("%s.root_roughness_Rz_um", base), *g->root_roughness_Rz_um, 0.1, 0, 100, 0, "um"));
+        o->Rz_root = *g->root_roughness_Rz_um * 1e-6;
+    }
+    o->mass = o->inertia = NAN;
+    if (g->mass_kg) {
+        CHK(rng(c, P("%s.mass_kg", base), *g->mass_kg, 0, 1, 1e6, 0, "kg"));
+        o->mass = *g->mass_kg;
+    }
+    if (g->inertia_kg_m2) {
+        CHK(rng(c, P("%s.inertia_kg_m2", base), *g->inertia_kg_m2, 0, 1, 1e8, 0, "kg m^2"));
+        o->inertia = *g->inertia_kg_m2;
+    }
+    o->web_ratio = o->rim_ratio = 0;
+    if (g->web_width_ratio || g->rim_thickness_ratio) {
+        if (!g->web_width_ratio || !g->rim_thickness_ratio)
+            return bad(c, P("%s.%s", base, g->web_width_ratio ? "rim_thickness_ratio" : "web_width_ratio"),
+                       "both web_width_ratio and rim_thickness_ratio, or neither",
+                       "a webbed gear body needs both its web width and its rim thickness");
+        CHK(rng(c, P("%s.web_width_ratio", base), *g->web_width_ratio, 0.2, 0, 1.2, 0, "(b_s / b)"));
+        CHK(rng(c, P("%s.rim_thickness_ratio", base), *g->rim_thickness_ratio, 1, 0, 50, 0, "(s_R / m_n)"));
+        o->web_ratio = *g->web_width_ratio;
+        o->rim_ratio = *g->rim_thickness_ratio;
+    }
+    return MT_OK;
+}
+
+static mt_status opt_pos(ctx *c, const char *path, const double *v, double hi, const char *unit, double scale,
+                         double *out)
+{
+    if (!v)
+        return MT_OK;
+    CHK(rng(c, path, *v, 0, 1, hi, 0, unit));
+    *out = *v * scale;
+    return MT_OK;
+}
+
+static mt_status conv_stage(ctx *c, mt_gearbox *gb, const raw_stage *rs, int i, mt_stage *st)
+{
+    char path[MT_PATH_LEN], base[24];
+    snprintf(base, sizeof base, "stages[%d]", i);
+    memset(st, 0, sizeof *st);
+    snprintf(st->name, sizeof st->name, "%s", rs->name);
+    for (int j = 0; j < i; j++)
+        if (strcmp(gb->stages[j].name, st->name) == 0)
+            return bad(c, P("%s.name", base), "a name no other stage has", "stage name '%s' is used twice",
+                       st->name);
+    st->kind = (mt_stage_kind)rs->type;
+    CHK(rng(c, P("%s.module_mm", base), rs->module_mm, 0.3, 0, 100, 0, "mm"));
+    st->m_n = rs->module_mm * 1e-3;
+    double an = rs->pressure_angle_deg ? *rs->pressure_angle_deg : 20.0;
+    CHK(rng(c, P("%s.pressure_angle_deg", base), an, 10, 0, 30, 0, "deg"));
+    st->alpha_n = an * M_PI / 180.0;
+    CHK(rng(c, P("%s.helix_deg", base), rs->helix_deg, 0, 0, 45, 1, "deg"));
+    st->beta = rs->helix_deg * M_PI / 180.0;
+    st->rack = mt_rack_iso53a();
+    if (rs->basic_rack) {
+        const raw_rack *r = rs->basic_rack;
+        if (r->addendum) { CHK(rng(c, P("%s.basic_rack.addendum", base), *r->addendum, 0.5, 0, 1.5, 0, "x m_n")); st->rack.h_aP = *r->addendum; }
+        if (r->dedendum) { CHK(rng(c, P("%s.basic_rack.dedendum", base), *r->dedendum, 0.8, 0, 1.8, 0, "x m_n")); st->rack.h_fP = *r->dedendum; }
+        if (r->root_radius) { CHK(rng(c, P("%s.basic_rack.root_radius", base), *r->root_radius, 0, 0, 0.6, 0, "x m_n")); st->rack.rho_fP = *r->root_radius; }
+        if (st->rack.h_fP <= st->rack.h_aP)
+            return bad(c, P("%s.basic_rack.dedendum", base), "a dedendum above the addendum",
+                       "dedendum %g leaves no tip clearance over addendum %g", st->rack.h_fP, st->rack.h_aP);
+    }
+    st->grade = rs->accuracy_grade ? *rs->accuracy_grade : 6;
+    CHK(rng(c, P("%s.accuracy_grade", base), st->grade, 1, 0, 12, 0, "(ISO 1328-1)"));
+    st->tip_relief = NAN;
+    if (rs->tip_relief_um) {
+        CHK(rng(c, P("%s.tip_relief_um", base), *rs->tip_relief_um, 0, 0, 1000, 0, "um"));
+        st->tip_relief = *rs->tip_relief_um * 1e-6;
+    }
+    st->centre_distance = NAN;
+    CHK(opt_pos(c, P("%s.centre_distance_mm", base), rs->centre_distance_mm, 1e5, "mm", 1e-3, &st->centre_distance));
+    st->centre_tolerance = 0.01e-3;
+    CHK(opt_pos(c, P("%s.centre_distance_tolerance_mm", base), rs->centre_distance_tolerance_mm, 1, "mm", 1e-3,
+                &st->centre_tolerance));
+    st->K_gamma = NAN;
+    if (rs->load_sharing_factor) {
+        CHK(rng(c, P("%s.load_sharing_factor", base), *rs->load_sharing_factor, 1, 0, 2, 0, ""));
+        st->K_gamma = *rs->load_sharing_factor;
+    }
+    st->K_v = st->K_Hbeta = st->K_Halpha = NAN;
+    if (rs->factors) {
+        const raw_factors *f = rs->factors;
+        if (f->K_v) { CHK(rng(c, P("%s.factors.K_v", base), *f->K_v, 1, 0, 3, 0, "")); st->K_v = *f->K_v; }
+        if (f->K_Hbeta) { CHK(rng(c, P("%s.factors.K_Hbeta", base), *f->K_Hbeta, 1, 0, 3, 0, "")); st->K_Hbeta = *f->K_Hbeta; }
+        if (f->K_Halpha) { CHK(rng(c, P("%s.factors.K_Halpha", base), *f->K_Halpha, 1, 0, 3, 0, "")); st->K_Halpha = *f->K_Halpha; }
+    }
+    st->f_pb = st->f_falpha = st->f_Hbeta = NAN;
+    if (rs->deviations) {
+        const raw_dev *d = rs->deviations;
+        CHK(opt_pos(c, P("%s.deviations.f_pb_um", base), d->f_pb_um, 500, "um", 1e-6, &st->f_pb));
+        CHK(opt_pos(c, P("%s.deviations.f_falpha_um", base), d->f_falpha_um, 500, "um", 1e-6, &st->f_falpha));
+        CHK(opt_pos(c, P("%s.deviations.f_Hbeta_um", base), d->f_Hbeta_um, 500, "um", 1e-6, &st->f_Hbeta));
+    }
+    st->shaft_k = NAN;
+    CHK(opt_pos(c, P("%s.output_shaft_stiffness_N_m_per_rad", base), rs->output_shaft_stiffness_N_m_per_rad,
+                1e13, "N m/rad", 1.0, &st->shaft_k));
+    for (int k = 0; k < 3; k++)
+        st->bearing_k[k] = NAN;
+    st->carrier_mass = st->carrier_inertia = NAN;
+
+    const char *tname = st->kind == MT_STAGE_PARALLEL ? "parallel" : "planetary";
+    const raw_gear *par[2] = {rs->pinion, rs->wheel};
+    const raw_gear *pla[3] = {rs->sun, rs->planet, rs->ring};
+    static const char *parn[2] = {"pinion", "wheel"}, *plan[3] = {"sun", "planet", "ring"};
+    if (st->kind == MT_STAGE_PARALLEL) {
+        for (int k = 0; k < 3; k++)
+            if (pla[k])
+                return bad(c, P("%s.%s", base, plan[k]), "pinion and wheel",
+                           "a %s stage has no %s", tname, plan[k]);
+        if (rs->planets)
+            return bad(c, P("%s.planets", base), "no planets key on a parallel stage", "a parallel stage has no planets");
+        if (rs->carrier)
+            return bad(c, P("%s.carrier", base), "no carrier on a parallel stage", "a parallel stage has no carrier");
+        for (int k = 0; k < 2; k++) {
+            if (!par[k])
+                return bad(c, P("%s.%s", base, parn[k]), "a mapping with teeth, shift, face_width_mm, material",
+                           "required field '%s' is missing in %s (a parallel stage)", parn[k], base);
+            char gb_[48];
+            snprintf(gb_, sizeof gb_, "%s.%s", base, parn[k]);
+            CHK(conv_gear(c, gb, rs, par[k], gb_, 0, &st->gear[k]));
+        }
+        if (st->gear[MT_WHEEL].teeth < st->gear[MT_PINION].teeth)
+            return bad(c, P("%s.wheel.teeth", base), "at least the pinion's tooth count",
+                       "wheel has %d teeth, fewer than the pinion's %d", st->gear[MT_WHEEL].teeth,
+                       st->gear[MT_PINION].teeth);
+        if (rs->bearings) {
+            const raw_bearings *b = rs->bearings;
+            if (b->sun_N_per_m || b->planet_N_per_m || b->carrier_N_per_m)
+                return bad(c, P("%s.bearings", base), "pinion_N_per_m, wheel_N_per_m",
+                           "a parallel stage has pinion and wheel bearings only");
+            CHK(opt_pos(c, P("%s.bearings.pinion_N_per_m", base), b->pinion_N_per_m, 1e13, "N/m", 1, &st->bearing_k[0]));
+            CHK(opt_pos(c, P("%s.bearings.wheel_N_per_m", base), b->wheel_N_per_m, 1e13, "N/m", 1, &st->bearing_k[1]));
+        }
+    } else {
+        for (int k = 0; k < 2; k++)
+            if (par[k])
+                return bad(c, P("%s.%s", base, parn[k]), "sun, planet and ring",
+                           "a %s stage has no %s", tname, parn[k]);
+        if (!rs->planets)
+            return bad(c, P("%s.planets", base), "2 to 12", "required field 'planets' is missing in %s (a planetary stage)", base);
+        CHK(rng(c, P("%s.planets", base), *rs->planets, 2, 0, 12, 0, "planets"));
+        st->planets = *rs->planets;
+        for (int k = 0; k < 3; k++) {
+            if (!pla[k])
+                return bad(c, P("%s.%s", base, plan[k]), "a mapping with teeth, shift, face_width_mm, material",
+                           "required field '%s' is missing in %s (a planetary stage)", plan[k], base);
+            char gb_[48];
+            snprintf(gb_, sizeof gb_, "%s.%s", base, plan[k]);
+            CHK(conv_gear(c, gb, rs, pla[k], gb_, k == 2, &st->gear[k]));
+        }
+        int zs = st->gear[0].teeth, zp = st->gear[1].teeth, zr = st->gear[2].teeth;
+        if (zr <= zp + 10)
+            return bad(c, P("%s.ring.teeth", base), "more than planet teeth + 10",
+                       "ring with %d teeth cannot hold a planet of %d teeth", zr, zp);
+        (void)zs;
+        if (rs->carrier) {
+            CHK(rng(c, P("%s.carrier.mass_kg", base), rs->carrier->mass_kg, 0, 1, 1e6, 0, "kg"));
+            CHK(rng(c, P("%s.carrier.inertia_kg_m2", base), rs->carrier->inertia_kg_m2, 0, 1, 1e8, 0, "kg m^2"));
+            st->carrier_mass = rs->carrier->mass_kg;
+            st->carrier_inertia = rs->carrier->inertia_kg_m2;
+        }
+        if (rs->bearings) {
+            const raw_bearings *b = rs->bearings;
+            if (b->pinion_N_per_m || b->wheel_N_per_m)
+                return bad(c, P("%s.bearings", base), "sun_N_per_m, planet_N_per_m, carrier_N_per_m",
+                           "a planetary stage has sun, planet and carrier bearings only");
+            CHK(opt_pos(c, P("%s.bearings.sun_N_per_m", base), b->sun_N_per_m, 1e13, "N/m", 1, &st->bearing_k[0]));
+            CHK(opt_pos(c, P("%s.bearings.planet_N_per_m", base), b->planet_N_per_m, 1e13, "N/m", 1, &st->bearing_k[1]));
+            CHK(opt_pos(c, P("%s.bearings.carrier_N_per_m", base), b->carrier_N_per_m, 1e13, "N/m", 1, &st->bearing_k[2]));
+        }
+    }
+    return MT_OK;
+}
+
+static mt_status convert(ctx *c, const raw_config *r, mt_gearbox *gb)
+{
+    char path[MT_PATH_LEN];
+    memset(gb, 0, sizeof *gb);
+    snprintf(gb->name, sizeof gb->name, "%s", r->name);
+    if (r->description)
+        snprintf(gb->description, sizeof gb->description, "%s", r->description);
+
+    const raw_operating *o = &r->operating;
+    CHK(rng(c, "operating.power_kW", o->power_kW, 0, 1, 1e6, 0, "kW"));
+    gb->op.power = o->power_kW * 1e3;
+    gb->op.reference = o->speed_reference ? (mt_speed_ref)*o->speed_reference : MT_REF_OUTPUT;
+    CHK(rng(c, "operating.rated_speed_rpm", o->rated_speed_rpm, 0, 1, 1e5, 0, "rpm"));
+    CHK(rng(c, "operating.min_speed_rpm", o->min_speed_rpm, 0, 1, o->rated_speed_rpm, 0, "rpm (up to the rated speed)"));
+    CHK(rng(c, "operating.max_speed_rpm", o->max_speed_rpm, o->rated_speed_rpm, 0, 1e5, 0, "rpm (from the rated speed)"));
+    gb->op.rated_speed = o->rated_speed_rpm;
+    gb->op.min_speed = o->min_speed_rpm;
+    gb->op.max_speed = o->max_speed_rpm;
+    CHK(rng(c, "operating.application_factor", o->application_factor, 1, 0, 3, 0, "(K_A)"));
+    gb->op.K_A = o->application_factor;
+    CHK(rng(c, "operating.life_h", o->life_h, 0, 1, 1e6, 0, "h"));
+    gb->op.life_h = o->life_h;
+    if (o->profile) {
+        const raw_profile *p = o->profile;
+        if (p->histogram && (p->weibull || p->wind_schedule))
+            return bad(c, "operating.profile", "either histogram, or weibull with wind_schedule",
+                       "give a speed histogram or a wind distribution, not both");
+        if (p->histogram) {
+            double sum = 0;
+            gb->op.n_bins = (int)p->histogram_count;
+            for (unsigned k = 0; k < p->histogram_count; k++) {
+                CHK(rng(c, P("operating.profile.histogram[%u].speed_rpm", k), p->histogram[k].speed_rpm, 0, 1,
+                        1e5, 0, "rpm"));
+                CHK(rng(c, P("operating.profile.histogram[%u].share", k), p->histogram[k].share, 0, 0, 1e9, 0,
+                        "(time share or hours, >= 0)"));
+                gb->op.bin_speed[k] = p->histogram[k].speed_rpm;
+                gb->op.bin_share[k] = p->histogram[k].share;
+                sum += p->histogram[k].share;
+            }
+            if (!(sum > 0))
+                return bad(c, "operating.profile.histogram", "shares with a positive sum",
+                           "all time shares are zero");
+            for (int k = 0; k < gb->op.n_bins; k++)
+                gb->op.bin_share[k] /= sum;
+        } else {
+            if (!p->weibull || !p->wind_schedule)
+                return bad(c, p->weibull ? "operating.profile.wind_schedule" : "operating.profile.weibull",
+                           "weibull and wind_schedule together", "a wind distribution needs both weibull and wind_schedule");
+            CHK(rng(c, "operating.profile.weibull.scale_m_per_s", p->weibull->scale_m_per_s, 0, 1, 50, 0, "m/s"));
+            CHK(rng(c, "operating.profile.weibull.shape", p->weibull->shape, 0, 1, 10, 0, ""));
+            const raw_schedule *s = p->wind_schedule;
+            CHK(rng(c, "operating.profile.wind_schedule.cut_in_m_per_s", s->cut_in_m_per_s, 0, 1, 30, 0, "m/s"));
+            CHK(rng(c, "operating.profile.wind_schedule.rated_m_per_s", s->rated_m_per_s, s->cut_in_m_per_s, 1, 50, 0,
+                    "m/s (above cut-in)"));
+            CHK(rng(c, "operating.profile.wind_schedule.cut_out_m_per_s", s->cut_out_m_per_s, s->rated_m_per_s, 1, 60,
+                    0, "m/s (above rated)"));
+            gb->op.weibull_scale = p->weibull->scale_m_per_s;
+            gb->op.weibull_shape = p->weibull->shape;
+            gb->op.cut_in_wind = s->cut_in_m_per_s;
+            gb->op.rated_wind = s->rated_m_per_s;
+            gb->op.cut_out_wind = s->cut_out_m_per_s;
+        }
+    }
+    CHK(rng(c, "lubricant.viscosity_40C_mm2_per_s", r->lubricant.viscosity_40C_mm2_per_s, 2, 0, 5000, 0, "mm^2/s"));
+    gb->nu40 = r->lubricant.viscosity_40C_mm2_per_s;
+    gb->S_Hmin = 1.0;
+    gb->S_Fmin = 1.0;
+    gb->life_limit = 0.85;
+    if (r->strength) {
+        if (r->strength->S_Hmin) { CHK(rng(c, "strength.S_Hmin", *r->strength->S_Hmin, 0.5, 0, 5, 0, "")); gb->S_Hmin = *r->strength->S_Hmin; }
+        if (r->strength->S_Fmin) { CHK(rng(c, "strength.S_Fmin", *r->strength->S_Fmin, 0.5, 0, 5, 0, "")); gb->S_Fmin = *r->strength->S_Fmin; }
+        if (r->strength->life_factor_limit) {
+            CHK(rng(c, "strength.life_factor_limit", *r->strength->life_factor_limit, 0.85, 0, 1, 0,
+                    "(Z_NT, Y_NT at 1e10 cycles)"));
+            gb->life_limit = *r->strength->life_factor_limit;
+        }
+    }
+    gb->n_materials = (int)r->materials_count;
+    for (int i = 0; i < gb->n_materials; i++) {
+        const raw_material *m = &r->materials[i];
+        mt_named_material *d = &gb->materials[i];
+        snprintf(d->name, sizeof d->name, "%s", m->name);
+        for (int j = 0; j < i; j++)
+            if (strcmp(gb->materials[j].name, d->name) == 0)
+                return bad(c, P("materials[%d].name", i), "a name no other material has",
+                           "material name '%s' is used twice", d->name);
+        d->m.treatment = (mt_treatment)m->treatment;
+        CHK(rng(c, P("materials[%d].sigma_Hlim_MPa", i), m->sigma_Hlim_MPa, 200, 0, 2500, 0, "MPa"));
+        CHK(rng(c, P("materials[%d].sigma_Flim_MPa", i), m->sigma_Flim_MPa, 50, 0, 1000, 0, "MPa"));
+        CHK(rng(c, P("materials[%d].youngs_modulus_MPa", i), m->youngs_modulus_MPa, 1e4, 0, 5e5, 0, "MPa"));
+        CHK(rng(c, P("materials[%d].poisson_ratio", i), m->poisson_ratio, 0, 0, 0.5, 1, ""));
+        CHK(rng(c, P("materials[%d].density_kg_per_m3", i), m->density_kg_per_m3, 500, 0, 25000, 0, "kg/m^3"));
+        d->m.sigma_Hlim = m->sigma_Hlim_MPa * 1e6;
+        d->m.sigma_Flim = m->sigma_Flim_MPa * 1e6;
+        d->m.E = m->youngs_modulus_MPa * 1e6;
+        d->m.nu = m->poisson_ratio;
+        d->m.density = m->density_kg_per_m3;
+        d->m.slip_layer = 0;
+        CHK(opt_pos(c, P("materials[%d].slip_layer_mm", i), m->slip_layer_mm, 1, "mm", 1e-3, &d->m.slip_layer));
+    }
+    gb->rotor_inertia = gb->generator_inertia = gb->main_shaft_k = gb->coupling_k = NAN;
+    if (r->rotor) { CHK(rng(c, "rotor.inertia_kg_m2", r->rotor->inertia_kg_m2, 0, 1, 1e12, 0, "kg m^2")); gb->rotor_inertia = r->rotor->inertia_kg_m2; }
+    if (r->generator) { CHK(rng(c, "generator.inertia_kg_m2", r->generator->inertia_kg_m2, 0, 1, 1e9, 0, "kg m^2")); gb->generator_inertia = r->generator->inertia_kg_m2; }
+    if (r->main_shaft) { CHK(rng(c, "main_shaft.stiffness_N_m_per_rad", r->main_shaft->stiffness_N_m_per_rad, 0, 1, 1e13, 0, "N m/rad")); gb->main_shaft_k = r->main_shaft->stiffness_N_m_per_rad; }
+    if (r->hss_coupling) { CHK(rng(c, "hss_coupling.stiffness_N_m_per_rad", r->hss_coupling->stiffness_N_m_per_rad, 0, 1, 1e13, 0, "N m/rad")); gb->coupling_k = r->hss_coupling->stiffness_N_m_per_rad; }
+
+    gb->n_stages = (int)r->stages_count;
+    for (int i = 0; i < gb->n_stages; i++)
+        CHK(conv_stage(c, gb, &r->stages[i], i, &gb->stages[i]));
+
+    gb->n_ext = (int)r->external_modes_count;
+    for (int i = 0; i < gb->n_ext; i++) {
+        const raw_ext *e = &r->external_modes[i];
+        mt_ext_source *d = &gb->ext[i];
+        snprintf(d->file, sizeof d->file, "%s", e->file);
+        snprintf(d->label, sizeof d->label, "%s", e->label ? e->label : e->file);
+        d->window_lo = d->window_hi = NAN;
+        if (e->window_min_hz) { CHK(rng(c, P("external_modes[%d].window_min_hz", i), *e->window_min_hz, 0, 0, 1e6, 0, "Hz")); d->window_lo = *e->window_min_hz; }
+        if (e->window_max_hz) { CHK(rng(c, P("external_modes[%d].window_max_hz", i), *e->window_max_hz, 0, 1, 1e6, 0, "Hz")); d->window_hi = *e->window_max_hz; }
+        if (isfinite(d->window_lo) && isfinite(d->window_hi) && !(d->window_lo < d->window_hi))
+            return bad(c, P("external_modes[%d].window_max_hz", i), "above window_min_hz",
+                       "window %g .. %g Hz is empty", d->window_lo, d->window_hi);
+    }
+
+    mt_search_defaults(&gb->search);
+    if (r->search) {
+        const raw_search *s = r->search;
+        mt_search_cfg *d = &gb->search;
+        if (s->ratio_tolerance) { CHK(rng(c, "search.ratio_tolerance", *s->ratio_tolerance, 0, 1, 0.2, 0, "(relative)")); d->ratio_tolerance = *s->ratio_tolerance; }
+        if (s->helix_min_deg) { CHK(rng(c, "search.helix_min_deg", *s->helix_min_deg, 0, 0, 45, 1, "deg")); d->helix_min = *s->helix_min_deg * M_PI / 180; }
+        if (s->helix_max_deg) { CHK(rng(c, "search.helix_max_deg", *s->helix_max_deg, 0, 0, 45, 1, "deg")); d->helix_max = *s->helix_max_deg * M_PI / 180; }
+        if (!(d->helix_min <= d->helix_max))
+            return bad(c, "search.helix_max_deg", "at least helix_min_deg", "helix range is empty");
+        if (s->min_tip_thickness) { CHK(rng(c, "search.min_tip_thickness", *s->min_tip_thickness, 0, 0, 1, 0, "x m_n")); d->min_tip_thickness = *s->min_tip_thickness; }
+        if (s->min_contact_ratio) { CHK(rng(c, "search.min_contact_ratio", *s->min_contact_ratio, 1, 0, 3, 0, "")); d->min_contact_ratio = *s->min_contact_ratio; }
+        if (s->min_overlap_ratio) { CHK(rng(c, "search.min_overlap_ratio", *s->min_overlap_ratio, 0, 0, 5, 0, "")); d->min_overlap_ratio = *s->min_overlap_ratio; }
+        if (s->sliding_tolerance) { CHK(rng(c, "search.sliding_tolerance", *s->sliding_tolerance, 0, 0, 10, 0, "")); d->sliding_tolerance = *s->sliding_tolerance; }
+        if (s->required_margin) { CHK(rng(c, "search.required_margin", *s->required_margin, 0, 0, 0.5, 0, "(relative)")); d->required_margin = *s->required_margin; }
+        if (s->teeth_min) { CHK(rng(c, "search.teeth_min", *s->teeth_min, 5, 0, 1000, 0, "teeth")); d->teeth_min = *s->teeth_min; }
+        if (s->teeth_max) { CHK(rng(c, "search.teeth_max", *s->teeth_max, d->teeth_min, 0, 1000, 0, "teeth (from teeth_min)")); d->teeth_max = *s->teeth_max; }
+        if (s->harmonics) { CHK(rng(c, "search.harmonics", *s->harmonics, 1, 0, 10, 0, "")); d->harmonics = *s->harmonics; }
+        if (s->hunting_tooth) d->hunting = (mt_hunting_rule)*s->hunting_tooth;
+        if (s->module_series_mm) {
+            d->n_modules = (int)s->module_series_mm_count;
+            for (int k = 0; k < d->n_modules; k++) {
+                CHK(rng(c, P("search.module_series_mm[%d]", k), s->module_series_mm[k], 0.3, 0, 100, 0, "mm"));
+                d->modules[k] = s->module_series_mm[k] * 1e-3;
+            }
+        }
+    }
+    return MT_OK;
+}
+
+typedef struct {
+    char buf[MT_MSG_LEN];
+} cy_log;
+
+static void cy_log_fn(cyaml_log_t level, void *ctxp, const char *fmt, va_list args)
+{
+    cy_log *l = ctxp;
+    if (level < CYAML_LOG_ERROR || l->buf[0])
+        return;
+    vsnprintf(l->buf, sizeof l->buf, fmt, args);
+    size_t n = strlen(l->buf);
+    while (n && (l->buf[n - 1] == '\n'))
+        l->buf[--n] = '\0';
+}
+
+mt_status mt_config_load(const char *file, mt_gearbox *gb, mt_error *err)
+{
+    yc_linemap map = {0};
+    mt_error_clear(err);
+    mt_status s = yc_check(file, &top_v, &map, err);
+    if (s) {
+        yc_free(&map);
+        return s;
+    }
+    cy_log log = {{0}};
+    cyaml_config_t cfg = {.log_fn = cy_log_fn, .log_ctx = &log, .mem_fn = cyaml_mem,
+                          .log_level = CYAML_LOG_ERROR, .flags = CYAML_CFG_DEFAULT};
+    raw_config *raw = NULL;
+    cyaml_err_t ce = cyaml_load_file(file, &cfg, &top_v, (cyaml_data_t **)&raw, NULL);
+    if (ce != CYAML_OK) {
+        mt_error_set(err, MT_ECONFIG, "cannot load: %s%s%s", cyaml_strerror(ce), log.buf[0] ? ": " : "", log.buf);
+        if (err)
+            snprintf(err->file, sizeof err->file, "%s", file);
+        yc_free(&map);
+        return MT_ECONFIG;
+    }
+    ctx c = {file, &map, err};
+    s = convert(&c, raw, gb);
+    if (!s) {
+        s = mt_gearbox_check(gb, err);
+        if (s && err) {
+            snprintf(err->file, sizeof err->file, "%s", file);
+            err->line = yc_line(&map, err->path);
+            err->code = MT_ECONFIG;
+            s = MT_ECONFIG;
+        }
+    }
+    cyaml_free(&cfg, &top_v, raw, 0);
+    yc_free(&map);
+    return s;
+}

@@ -1,0 +1,336 @@
+/* Gearbox-level checks, kinematics and the rating of every mesh.
+ *
+ * Kinematics (Willis): a planetary stage with the ring fixed, carrier in and sun
+ * out runs at n_s = n_c (1 + z_r/z_s); in the carrier frame the sun turns at
+ * n_s - n_c = n_c z_r/z_s and a planet at -n_c z_r/z_p. Mesh frequency
+ * f = z_r |n_c - n_r| / 60 = z_s |n_s - n_c| / 60 (DESIGN.md). Torque per planet
+ * mesh: the sun torque over N, at the sun's reference circle; the planet carries
+ * the same tangential force to the ring. Lossless power flow.
+ * Load cycles per relative revolution (ISO 6336-6:2019 4.2): a sun tooth
+ * meets N planets, a ring tooth N planets per carrier revolution; a planet flank is
+ * loaded once per revolution, and a planet tooth is bent in both directions
+ * (reversed bending, Y_M).
+ * Planetary assembly with N equally spaced planets needs (z_s + z_r)/N integral;
+ * the neighbour condition needs the planet tip circles apart:
+ * d_a,p < 2 a_w sin(pi/N). Coaxiality: both meshes of a stage must have the same
+ * working centre distance (validation.md V4), within the stage tolerance.
+ */
+#include "meshtune/model.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+void mt_search_defaults(mt_search_cfg *s)
+{
+    /* DIN 780 series I and II, 1 .. 40 mm */
+    static const double din780[] = {1, 1.125, 1.25, 1.375, 1.5, 1.75, 2, 2.25, 2.5, 2.75, 3, 3.5,
+                                    4, 4.5, 5, 5.5, 6, 7, 8, 9, 10, 11, 12, 14, 16, 18, 20, 22,
+                                    25, 28, 32, 36, 40};
+    memset(s, 0, sizeof *s);
+    s->ratio_tolerance = 0.01;
+    s->helix_min = 5.0 * M_PI / 180.0;
+    s->helix_max = 30.0 * M_PI / 180.0;
+    s->min_tip_thickness = 0.25;
+    s->min_contact_ratio = 1.1;
+    s->min_overlap_ratio = 1.0;
+    s->sliding_tolerance = 0.2;
+    s->teeth_min = 17;
+    s->teeth_max = 200;
+    s->n_modules = (int)(sizeof din780 / sizeof din780[0]);
+    for (int i = 0; i < s->n_modules; i++)
+        s->modules[i] = din780[i] * 1e-3;
+    s->hunting = MT_HUNT_WARN;
+    s->required_margin = 0.05;
+    s->harmonics = 3;
+}
+
+double mt_default_K_gamma(int planets)
+{
+    switch (planets) {
+    case 0: case 1: case 2: case 3: return 1.00;
+    case 4: return 1.25;
+    case 5: return 1.35;
+    case 6: return 1.44;
+    default: return 1.47;
+    }
+}
+
+static mt_status fail_at(mt_error *err, mt_status code, const char *path, const char *fmt, double a,
+                         double b, double c)
+{
+    mt_error_set(err, code, fmt, a, b, c);
+    if (err)
+        snprintf(err->path, sizeof err->path, "%s", path);
+    return code;
+}
+
+static void gear_spec(const mt_stage *st, int slot, int sign, mt_gear_spec *g)
+{
+    const mt_gear_cfg *c = &st->gear[slot];
+    g->z = sign * c->teeth;
+    g->x = c->x;
+    g->b = c->b;
+    g->k_mn = c->k_mn;
+    g->rack = st->rack;
+    g->x_E = c->A_sne != 0.0 ? c->x + c->A_sne / (2.0 * st->m_n * tan(st->alpha_n)) : NAN;
+}
+
+mt_status mt_stage_pair(const mt_gearbox *gb, int i, mt_mesh_role role, mt_pair_spec *sp, mt_error *err)
+{
+    if (i < 0 || i >= gb->n_stages)
+        return mt_error_set(err, MT_EINVAL, "no stage %d", i);
+    const mt_stage *st = &gb->stages[i];
+    memset(sp, 0, sizeof *sp);
+    sp->m_n = st->m_n;
+    sp->alpha_n = st->alpha_n;
+    sp->beta = st->beta;
+    switch (role) {
+    case MT_MESH_KIND_PARALLEL:
+        gear_spec(st, MT_PINION, 1, &sp->g[0]);
+        gear_spec(st, MT_WHEEL, 1, &sp->g[1]);
+        break;
+    case MT_MESH_KIND_SUN_PLANET:
+        gear_spec(st, MT_SUN, 1, &sp->g[0]);
+        gear_spec(st, MT_PLANET, 1, &sp->g[1]);
+        break;
+    case MT_MESH_KIND_PLANET_RING:
+        gear_spec(st, MT_PLANET, 1, &sp->g[0]);
+        gear_spec(st, MT_RING, -1, &sp->g[1]);
+        break;
+    }
+    return MT_OK;
+}
+
+static const char *slot_name(mt_stage_kind k, int slot)
+{
+    static const char *par[] = {"pinion", "wheel"};
+    static const char *pla[] = {"sun", "planet", "ring"};
+    return k == MT_STAGE_PARALLEL ? par[slot] : pla[slot];
+}
+
+static mt_status geometry_at(const mt_gearbox *gb, int i, mt_mesh_role role, mt_pair_spec *sp,
+                             mt_pair_geom *g, mt_error *err)
+{
+    mt_status s = mt_stage_pair(gb, i, role, sp, err);
+    if (s)
+        return s;
+    s = mt_pair_geometry(sp, g, err);
+    if (s && err) {
+        char buf[2 * MT_NAME_LEN + 32];
+        const mt_stage *st = &gb->stages[i];
+        const char *mesh = role == MT_MESH_KIND_PARALLEL ? "pinion/wheel"
+                           : role == MT_MESH_KIND_SUN_PLANET ? "sun/planet" : "planet/ring";
+        snprintf(buf, sizeof buf, "%s mesh of stage '%s': ", mesh, st->name);
+        mt_error_prefix(err, buf);
+        snprintf(err->path, sizeof err->path, "stages[%d]", i);
+    }
+    return s;
+}
+
+mt_status mt_gearbox_check(const mt_gearbox *gb, mt_error *err)
+{
+    char path[MT_PATH_LEN];
+    if (gb->n_stages < 1)
+        return mt_error_set(err, MT_ECONFIG, "the gearbox has no stage");
+    for (int i = 0; i < gb->n_stages; i++) {
+        const mt_stage *st = &gb->stages[i];
+        mt_pair_spec sp;
+        mt_pair_geom g1, g2;
+        mt_status s;
+        if (st->kind == MT_STAGE_PARALLEL) {
+            if ((s = geometry_at(gb, i, MT_MESH_KIND_PARALLEL, &sp, &g1, err)))
+                return s;
+            if (isfinite(st->centre_distance) &&
+                fabs(g1.a_w - st->centre_distance) > st->centre_tolerance) {
+                snprintf(path, sizeof path, "stages[%d].centre_distance_mm", i);
+                return fail_at(err, MT_ECONFIG, path,
+                               "the shifts give a_w = %.4f mm, not the configured %.4f mm "
+                               "(tolerance %.4f mm)",
+                               g1.a_w * 1e3, st->centre_distance * 1e3, st->centre_tolerance * 1e3);
+            }
+            continue;
+        }
+        const int zs = st->gear[MT_SUN].teeth, zr = st->gear[MT_RING].teeth, N = st->planets;
+        if ((zs + zr) % N != 0) {
+            snprintf(path, sizeof path, "stages[%d].ring.teeth", i);
+            mt_error_set(err, MT_ECONFIG,
+                         "assembly condition fails: (z_sun + z_ring) / planets = (%d + %d) / %d is "
+                         "not an integer, so %d planets cannot be equally spaced",
+                         zs, zr, N, N);
+            if (err)
+                snprintf(err->path, sizeof err->path, "%s", path);
+            return MT_ECONFIG;
+        }
+        if ((s = geometry_at(gb, i, MT_MESH_KIND_SUN_PLANET, &sp, &g1, err)))
+            return s;
+        if ((s = geometry_at(gb, i, MT_MESH_KIND_PLANET_RING, &sp, &g2, err)))
+            return s;
+        double a1 = fabs(g1.a_w), a2 = fabs(g2.a_w);
+        if (fabs(a1 - a2) > st->centre_tolerance) {
+            snprintf(path, sizeof path, "stages[%d]", i);
+            return fail_at(err, MT_ECONFIG, path,
+                           "planetary stage is not coaxial: sun/planet a_w = %.4f mm, planet/ring "
+                           "a_w = %.4f mm (tolerance %.4f mm); adjust teeth or shifts",
+                           a1 * 1e3, a2 * 1e3, st->centre_tolerance * 1e3);
+        }
+        if (isfinite(st->centre_distance) && fabs(a1 - st->centre_distance) > st->centre_tolerance) {
+            snprintf(path, sizeof path, "stages[%d].centre_distance_mm", i);
+            return fail_at(err, MT_ECONFIG, path,
+                           "the shifts give a_w = %.4f mm, not the configured %.4f mm "
+                           "(tolerance %.4f mm)",
+                           a1 * 1e3, st->centre_distance * 1e3, st->centre_tolerance * 1e3);
+        }
+        double da_p = fabs(g1.g[1].d_a);
+        double pitch = 2.0 * a1 * sin(M_PI / N);
+        if (!(da_p < pitch)) {
+            snprintf(path, sizeof path, "stages[%d].planets", i);
+            return fail_at(err, MT_ECONFIG, path,
+                           "neighbour condition fails: planet tip diameter %.3f mm is not below the "
+                           "planet spacing 2 a_w sin(pi/N) = %.3f mm (N = %.0f)",
+                           da_p * 1e3, pitch * 1e3, (double)N);
+        }
+    }
+    return MT_OK;
+}
+
+static void fill_input(const mt_gearbox *gb, const mt_stage *st, int s0, int s1, mt_rating_input *in)
+{
+    mt_rating_input_defaults(in);
+    const mt_gear_cfg *g0 = &st->gear[s0], *g1 = &st->gear[s1];
+    in->mat[0] = gb->materials[g0->material].m;
+    in->mat[1] = gb->materials[g1->material].m;
+    in->K_A = gb->op.K_A;
+    in->life_h = gb->op.life_h;
+    in->nu40 = gb->nu40;
+    in->Ra[0] = g0->Ra;
+    in->Ra[1] = g1->Ra;
+    in->Rz_root[0] = g0->Rz_root;
+    in->Rz_root[1] = g1->Rz_root;
+    in->grade = st->grade;
+    in->f_pb = st->f_pb;
+    in->f_falpha = st->f_falpha;
+    in->f_Hbeta = st->f_Hbeta;
+    in->C_a = st->tip_relief;
+    in->bore[0] = g0->bore;
+    in->bore[1] = g1->bore;
+    const mt_gear_cfg *web = NULL;
+    if (g0->web_ratio > 0 && (g1->web_ratio <= 0 || g0->web_ratio <= g1->web_ratio))
+        web = g0;
+    else if (g1->web_ratio > 0)
+        web = g1;
+    if (web) {
+        in->web_ratio = web->web_ratio;
+        in->rim_ratio = web->rim_ratio;
+    }
+    in->S_Hmin = gb->S_Hmin;
+    in->S_Fmin = gb->S_Fmin;
+    in->life_limit = gb->life_limit;
+    in->K_v = st->K_v;
+    in->K_Hbeta = st->K_Hbeta;
+    in->K_Halpha = st->K_Halpha;
+}
+
+mt_status mt_gearbox_rate(const mt_gearbox *gb, mt_gearbox_rating *out, mt_error *err)
+{
+    mt_status s = mt_gearbox_check(gb, err);
+    if (s)
+        return s;
+    memset(out, 0, sizeof *out);
+    double total = 1.0;
+    for (int i = 0; i < gb->n_stages; i++) {
+        const mt_stage *st = &gb->stages[i];
+        if (st->kind == MT_STAGE_PLANETARY)
+            out->ratio[i] = 1.0 + (double)st->gear[MT_RING].teeth / st->gear[MT_SUN].teeth;
+        else
+            out->ratio[i] = (double)st->gear[MT_WHEEL].teeth / st->gear[MT_PINION].teeth;
+        total *= out->ratio[i];
+    }
+    out->total_ratio = total;
+    double n = gb->op.reference == MT_REF_OUTPUT ? gb->op.rated_speed / total : gb->op.rated_speed;
+    out->rotor_speed = n;
+    for (int i = 0; i < gb->n_stages; i++) {
+        out->n_in[i] = n;
+        out->T_in[i] = gb->op.power / (n * M_PI / 30.0);
+        n *= out->ratio[i];
+        out->n_out[i] = n;
+    }
+    out->generator_speed = n;
+
+    for (int i = 0; i < gb->n_stages; i++) {
+        const mt_stage *st = &gb->stages[i];
+        const double P = gb->op.power;
+        if (st->kind == MT_STAGE_PARALLEL) {
+            mt_mesh *m = &out->mesh[out->n_meshes++];
+            m->stage = i;
+            m->role = MT_MESH_KIND_PARALLEL;
+            m->gear_name[0] = "pinion";
+            m->gear_name[1] = "wheel";
+            snprintf(m->name, sizeof m->name, "%s pinion/wheel", st->name);
+            if ((s = geometry_at(gb, i, m->role, &m->spec, &m->geom, err)))
+                return s;
+            fill_input(gb, st, MT_PINION, MT_WHEEL, &m->input);
+            double np = out->n_out[i];
+            m->input.kind = MT_MESH_PARALLEL;
+            m->input.n1 = np;
+            m->input.T1 = P / (np * M_PI / 30.0);
+            m->input.K_gamma = 1.0;
+            m->n_abs[0] = np;
+            m->n_abs[1] = out->n_in[i];
+            m->mesh_frequency = st->gear[MT_PINION].teeth * np / 60.0;
+        } else {
+            const double nc = out->n_in[i], ns = out->n_out[i];
+            const int zs = st->gear[MT_SUN].teeth, zp = st->gear[MT_PLANET].teeth;
+            const int zr = st->gear[MT_RING].teeth, N = st->planets;
+            const double T_sun = P / (ns * M_PI / 30.0);
+            const double Kg = isfinite(st->K_gamma) ? st->K_gamma : mt_default_K_gamma(N);
+            const double f = zr * nc / 60.0;
+            for (int k = 0; k < 2; k++) {
+                mt_mesh *m = &out->mesh[out->n_meshes++];
+                m->stage = i;
+                m->role = k == 0 ? MT_MESH_KIND_SUN_PLANET : MT_MESH_KIND_PLANET_RING;
+                int a = k == 0 ? MT_SUN : MT_PLANET, b = k == 0 ? MT_PLANET : MT_RING;
+                m->gear_name[0] = slot_name(st->kind, a);
+                m->gear_name[1] = slot_name(st->kind, b);
+                snprintf(m->name, sizeof m->name, "%s %s/%s", st->name, m->gear_name[0], m->gear_name[1]);
+                if ((s = geometry_at(gb, i, m->role, &m->spec, &m->geom, err)))
+                    return s;
+                fill_input(gb, st, a, b, &m->input);
+                m->input.K_gamma = Kg;
+                m->input.planets = N;
+                if (k == 0) {
+                    m->input.kind = MT_MESH_SUN_PLANET;
+                    m->input.n1 = (ns - nc);
+                    m->input.T1 = T_sun / N;
+                    m->input.cycles[0] = N;
+                    m->input.cycles[1] = 1.0;
+                    m->input.reversed[1] = 1;
+                    m->n_abs[0] = ns;
+                    m->n_abs[1] = nc - nc * (double)zr / zp;
+                } else {
+                    m->input.kind = MT_MESH_PLANET_RING;
+                    m->input.n1 = nc * (double)zr / zp;
+                    m->input.T1 = T_sun * (double)zp / (N * (double)zs);
+                    m->input.cycles[0] = 1.0;
+                    m->input.cycles[1] = N;
+                    m->input.reversed[0] = 1;
+                    m->n_abs[0] = nc - nc * (double)zr / zp;
+                    m->n_abs[1] = 0.0;
+                }
+                m->mesh_frequency = f;
+            }
+        }
+    }
+    for (int k = 0; k < out->n_meshes; k++) {
+        mt_mesh *m = &out->mesh[k];
+        if ((s = mt_rate_pair(&m->spec, &m->geom, &m->input, &m->rating, err))) {
+            char buf[3 * MT_NAME_LEN];
+            snprintf(buf, sizeof buf, "rating of %s: ", m->name);
+            mt_error_prefix(err, buf);
+            if (err)
+                snprintf(err->path, sizeof err->path, "stages[%d]", m->stage);
+            return s;
+        }
+    }
+    return MT_OK;
+}
