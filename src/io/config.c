@@ -276,8 +276,10 @@ static mt_status rng(ctx *c, const char *path, double v, double lo, int lo_open,
 {
     if ((lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi))
         return MT_OK;
-    char r[128];
-    snprintf(r, sizeof r, "%s%g to %g%s%s%s", lo_open ? "above " : "", lo, hi, hi_open ? " (exclusive)" : "",
+    char r[160];
+    const char *key = strrchr(path, '.');
+    key = key ? key + 1 : path;
+    snprintf(r, sizeof r, "%g %s %s %s %g%s%s", lo, lo_open ? "<" : "<=", key, hi_open ? "<" : "<=", hi,
              *unit ? " " : "", unit);
     if (v < 0 && lo >= 0)
         return bad(c, path, r, "%g is negative", v);
@@ -300,7 +302,7 @@ static mt_status conv_gear(ctx *c, const mt_gearbox *gb, const raw_stage *rs, co
 {
     char path[MT_PATH_LEN];
     double mn = rs->module_mm;
-    CHK(rng(c, P("%s.teeth", base), g->teeth, ring ? 20 : 5, 0, 1000, 0, "teeth"));
+    CHK(rng(c, P("%s.teeth", base), g->teeth, ring ? 20 : 5, 0, 1000, 0, ""));
     o->teeth = g->teeth;
     o->x = g->shift ? *g->shift : 0.0;
     CHK(rng(c, P("%s.shift", base), o->x, -1.5, 0, 2.5, 0, ""));
@@ -485,7 +487,7 @@ static mt_status conv_stage(ctx *c, mt_gearbox *gb, const raw_stage *rs, int i, 
                            "a %s stage has no %s", tname, parn[k]);
         if (!rs->planets)
             return bad(c, P("%s.planets", base), "2 to 12", "required field 'planets' is missing in %s (a planetary stage)", base);
-        CHK(rng(c, P("%s.planets", base), *rs->planets, 2, 0, 12, 0, "planets"));
+        CHK(rng(c, P("%s.planets", base), *rs->planets, 2, 0, 12, 0, ""));
         st->planets = *rs->planets;
         for (int k = 0; k < 3; k++) {
             if (!pla[k])

@@ -367,9 +367,12 @@ mt_status yc_check(const char *file, const cyaml_schema_value_t *top, yc_linemap
     }
     yaml_parser_set_input_file(&parser, fp);
     if (!yaml_parser_load(&parser, &doc)) {
-        st = fault(&w, "", (int)parser.problem_mark.line + 1, "YAML syntax",
-                   "YAML syntax error: %s%s%s", parser.problem ? parser.problem : "unknown",
-                   parser.context ? " " : "", parser.context ? parser.context : "");
+        char where[64] = "";
+        if (parser.context && parser.context_mark.line != parser.problem_mark.line)
+            snprintf(where, sizeof where, " (started on line %d)", (int)parser.context_mark.line + 1);
+        st = fault(&w, "", (int)parser.problem_mark.line + 1, "YAML 1.1 block or flow syntax",
+                   "YAML syntax error: %s%s%s%s", parser.problem ? parser.problem : "unknown",
+                   parser.context ? " " : "", parser.context ? parser.context : "", where);
         yaml_parser_delete(&parser);
         fclose(fp);
         return st;

@@ -1,0 +1,258 @@
+/* End-to-end tests of the meshtune binary (MESHTUNE_BIN, default build/meshtune):
+ * exit codes, what reaches stdout and stderr, and that bad input writes nothing. */
+#include "testutil.h"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static char tmpdir[256];
+
+typedef struct {
+    int status;
+    char *out, *err;
+} run_result;
+
+static char *slurp(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return calloc(1, 1);
+    fseek(fp, 0, SEEK_END);
+    long n = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    char *b = malloc((size_t)n + 1);
+    size_t got = fread(b, 1, (size_t)n, fp);
+    b[got] = '\0';
+    fclose(fp);
+    return b;
+}
+
+static run_result run(const char *const *args)
+{
+    const char *bin = getenv("MESHTUNE_BIN");
+    if (!bin)
+        bin = "build/meshtune";
+    char o[300], e[300];
+    snprintf(o, sizeof o, "%s/stdout", tmpdir);
+    snprintf(e, sizeof e, "%s/stderr", tmpdir);
+    pid_t pid = fork();
+    if (pid == 0) {
+        int fo = open(o, O_WRONLY | O_CREAT | O_TRUNC, 0644), fe = open(e, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(fo, 1);
+        dup2(fe, 2);
+        const char *argv[16] = {bin};
+        int k = 1;
+        for (; args[k - 1] && k < 15; k++)
+            argv[k] = args[k - 1];
+        argv[k] = NULL;
+        execv(bin, (char *const *)argv);
+        _exit(127);
+    }
+    int st = 0;
+    waitpid(pid, &st, 0);
+    run_result r = {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), slurp(o), slurp(e)};
+    return r;
+}
+
+static void done(run_result *r)
+{
+    free(r->out);
+    free(r->err);
+}
+
+static int count_lines(const char *s)
+{
+    int n = 0;
+    for (; *s; s++)
+        n += *s == '\n';
+    return n;
+}
+
+static void rate_wt1700_text(void **st)
+{
+    (void)st;
+    const char *a[] = {"rate", "configs/wt1700.yaml", NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    const char *meshes[] = {"planetary1 sun/planet", "planetary1 planet/ring", "planetary2 sun/planet",
+                            "planetary2 planet/ring", "hss pinion/wheel"};
+    for (int i = 0; i < 5; i++)
+        if (!strstr(r.out, meshes[i]))
+            fail_msg("mesh '%s' missing from the rating sheet", meshes[i]);
+    assert_non_null(strstr(r.out, "935.17")); /* HSS mesh frequency at 1810 rpm, Table 5 */
+    const char *h = strstr(r.out, "== hss pinion/wheel");
+    assert_non_null(h);
+    const char *key = "working pressure angle alpha_wt [deg]";
+    const char *aw = strstr(h, key);
+    assert_non_null(aw);
+    double v = 0;
+    assert_int_equal(sscanf(aw + strlen(key), "%lf", &v), 1);
+    assert_near(v, 20.259, 0.001); /* alpha_wt of the original pair, V1 */
+    done(&r);
+}
+
+static void rate_redesign_a_w(void **st)
+{
+    (void)st;
+    const char *a[] = {"rate", "configs/wt1700-redesign.yaml", NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 0);
+    const char *h = strstr(r.out, "== hss pinion/wheel");
+    assert_non_null(h);
+    const char *aw = strstr(h, "working centre distance |a_w| [mm]");
+    assert_non_null(aw);
+    double v = 0;
+    assert_int_equal(sscanf(aw + strlen("working centre distance |a_w| [mm]"), "%lf", &v), 1);
+    assert_near(v, 560.00, 0.005);
+    assert_non_null(strstr(h, "663.67"));       /* Table 7 */
+    assert_non_null(strstr(h, "no, gcd  2"));   /* V1 note: 22/90 is not hunting */
+    done(&r);
+}
+
+static void rate_json(void **st)
+{
+    (void)st;
+    const char *a[] = {"rate", "configs/wt1700-redesign.yaml", "--format", "json", NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 0);
+    size_t n = strlen(r.out);
+    assert_true(n > 2 && r.out[0] == '{' && r.out[n - 2] == '}' && r.out[n - 1] == '\n');
+    int depth = 0, inq = 0, minimum = 1;
+    for (size_t i = 0; i < n; i++) {
+        char c = r.out[i];
+        if (inq) {
+            if (c == '\\') i++;
+            else if (c == '"') inq = 0;
+            continue;
+        }
+        if (c == '"') inq = 1;
+        else if (c == '{' || c == '[') depth++;
+        else if (c == '}' || c == ']') depth--;
+        if (i > 0 && i < n - 2 && depth < minimum) minimum = depth;
+    }
+    assert_int_equal(depth, 0);
+    assert_true(minimum >= 1); /* one top-level object */
+    assert_null(strstr(r.out, "nan"));
+    assert_non_null(strstr(r.out, "\"a_w\": 560"));
+    done(&r);
+}
+
+static int dir_entries(const char *d)
+{
+    DIR *dp = opendir(d);
+    if (!dp)
+        return -1;
+    int n = 0;
+    struct dirent *de;
+    while ((de = readdir(dp)))
+        if (strcmp(de->d_name, ".") && strcmp(de->d_name, ".."))
+            n++;
+    closedir(dp);
+    return n;
+}
+
+static void out_dir(void **st)
+{
+    (void)st;
+    char d[300];
+    snprintf(d, sizeof d, "%s/res/wt1700", tmpdir);
+    const char *a[] = {"rate", "configs/wt1700.yaml", "--out", d, "--quiet", NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out, "");
+    assert_int_equal(dir_entries(d), 2); /* rate.txt and rate.json, no temporaries */
+    char p[400];
+    snprintf(p, sizeof p, "%s/rate.txt", d);
+    char *t = slurp(p);
+    assert_non_null(strstr(t, "hss pinion/wheel"));
+    free(t);
+    done(&r);
+}
+
+static void bad_configs_exit_2(void **st)
+{
+    (void)st;
+    DIR *dp = opendir("tests/fixtures/bad");
+    assert_non_null(dp);
+    struct dirent *de;
+    int n = 0;
+    while ((de = readdir(dp))) {
+        if (!strstr(de->d_name, ".yaml"))
+            continue;
+        char f[300], d[300];
+        snprintf(f, sizeof f, "tests/fixtures/bad/%s", de->d_name);
+        snprintf(d, sizeof d, "%s/never", tmpdir);
+        const char *a[] = {"rate", f, "--out", d, NULL};
+        run_result r = run(a);
+        if (r.status != 2)
+            fail_msg("%s: exit %d, expected 2 (stderr: %s)", f, r.status, r.err);
+        if (r.out[0])
+            fail_msg("%s: wrote to stdout: %.80s", f, r.out);
+        if (count_lines(r.err) != 1)
+            fail_msg("%s: expected one line on stderr, got: %s", f, r.err);
+        char head[400];
+        snprintf(head, sizeof head, "meshtune: %s:", f);
+        if (strncmp(r.err, head, strlen(head)))
+            fail_msg("%s: stderr does not start with '%s': %s", f, head, r.err);
+        struct stat sb;
+        if (stat(d, &sb) == 0)
+            fail_msg("%s: the --out directory was created", f);
+        done(&r);
+        n++;
+    }
+    closedir(dp);
+    assert_true(n >= 20);
+}
+
+static void usage_errors(void **st)
+{
+    (void)st;
+    const char *a1[] = {"rate", NULL};
+    run_result r = run(a1);
+    assert_int_equal(r.status, 2);
+    done(&r);
+    const char *a2[] = {"rate", "configs/wt1700.yaml", "--format", "xml", NULL};
+    r = run(a2);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "text, json"));
+    done(&r);
+    const char *a3[] = {"frobnicate", NULL};
+    r = run(a3);
+    assert_int_equal(r.status, 2);
+    done(&r);
+    const char *a4[] = {"--version", NULL};
+    r = run(a4);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "meshtune "));
+    done(&r);
+}
+
+static int setup(void **st)
+{
+    (void)st;
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/meshtune-e2e-XXXXXX");
+    return mkdtemp(tmpdir) ? 0 : -1;
+}
+
+static int teardown(void **st)
+{
+    (void)st;
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(rate_wt1700_text), cmocka_unit_test(rate_redesign_a_w), cmocka_unit_test(rate_json),
+        cmocka_unit_test(out_dir),          cmocka_unit_test(bad_configs_exit_2), cmocka_unit_test(usage_errors),
+    };
+    return cmocka_run_group_tests_name("cli", tests, setup, teardown);
+}
