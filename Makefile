@@ -17,6 +17,7 @@ HDRS     = $(wildcard include/meshtune/*.h src/*/*.h)
 REL_OBJ  = $(patsubst src/%.c,$(BUILD)/rel/%.o,$(CORE_SRC))
 SAN_OBJ  = $(patsubst src/%.c,$(BUILD)/san/%.o,$(CORE_SRC))
 TESTS    = $(patsubst tests/%.c,$(BUILD)/san/tests/%,$(TEST_SRC))
+VG_TESTS = $(patsubst tests/%.c,$(BUILD)/vg/tests/%,$(wildcard tests/unit/test_*.c))
 
 .PHONY: all deps test run bench clean valgrind
 all: $(BUILD)/meshtune
@@ -46,14 +47,24 @@ $(BUILD)/san/tests/%: tests/%.c $(BUILD)/san/libmeshtune.a $(HDRS) tests/testuti
 	@mkdir -p $(dir $@)
 	$(CC) $(STD) $(WARN) -O1 -g $(SAN) $(CPPFLAGS) -Itests $< $(BUILD)/san/libmeshtune.a $(LDLIBS) -lcmocka -o $@
 
+$(BUILD)/vg/tests/%: tests/%.c $(BUILD)/libmeshtune.a $(HDRS) tests/testutil.h
+	@mkdir -p $(dir $@)
+	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) -Itests $< $(BUILD)/libmeshtune.a $(LDLIBS) -lcmocka -o $@
+
 # Every test binary runs under ASan + UBSan; the e2e tests drive the sanitizer
 # build of the binary. scripts/run-tests.sh prints each cmocka summary and a total.
+# Then the unit tests and the binary run once more under valgrind (release build).
 test: deps
 	@$(MAKE) --no-print-directory $(TESTS) $(BUILD)/san/meshtune
 	@MESHTUNE_BIN=$(BUILD)/san/meshtune sh scripts/run-tests.sh $(TESTS)
+	@$(MAKE) --no-print-directory valgrind
 
 valgrind: deps
-	@$(MAKE) --no-print-directory $(BUILD)/meshtune
+	@$(MAKE) --no-print-directory $(BUILD)/meshtune $(VG_TESTS)
+	@for t in $(VG_TESTS); do \
+	    valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q $$t > $$t.vglog 2>&1 \
+	        || { cat $$t.vglog; echo "valgrind: errors in $$t"; exit 1; }; \
+	done
 	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
 	    $(BUILD)/meshtune rate configs/wt1700.yaml > /dev/null
 	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \

@@ -197,6 +197,41 @@ static void v6_root(void **st)
     assert_near(r.Y_X[0], 0.910, 1e-12);
 }
 
+/* V6 pitting, from the same KISSsoft report (section 4): not listed in
+ * validation.md but printed there. The report's oil is Kluberoil GEM 1-220 N
+ * (nu40 220 mm^2/s) and its flank roughness R_z 4.8 um (given here as R_a 0.8 um,
+ * R_z = 6 R_a). */
+static void v6_pitting(void **st)
+{
+    (void)st;
+    mt_pair_spec s = v6_spec();
+    mt_pair_geom g; mt_error e; mt_rating r;
+    mt_rating_input in = v6_input();
+    in.nu40 = 220; in.Ra[0] = in.Ra[1] = 0.8e-6; in.S_Hmin = 1.25;
+    assert_int_equal(mt_pair_geometry(&s, &g, &e), MT_OK);
+    assert_int_equal(mt_rate_pair(&s, &g, &in, &r, &e), MT_OK);
+    assert_rel(r.v, 20.83, 5e-4);
+    assert_rel(r.Z_H, 2.307, 5e-4);
+    assert_rel(r.Z_E, 189.812, 1e-5);
+    assert_rel(r.Z_eps, 0.827, 1e-3);
+    assert_rel(r.Z_beta, 1.008, 5e-4);
+    assert_near(r.Z_B, 1.0, 0); assert_near(r.Z_D, 1.0, 0);
+    assert_rel(r.sigma_H0 * 1e-6, 570.79, 1e-3);
+    assert_rel(r.sigma_H[0] * 1e-6, 739.61, 2e-3);
+    assert_near(r.Z_L, 1.020, 0.0006);
+    assert_near(r.Z_v, 1.022, 0.0006);
+    assert_near(r.Z_R, 1.007, 0.0006);
+    assert_rel(r.N_L[0], 12255.788e6, 1e-4);
+    assert_rel(r.N_L[1], 3096.199e6, 1e-4);
+    assert_near(r.Z_NT[0], 0.850, 0.0006);
+    assert_near(r.Z_NT[1], 0.881, 0.0006);
+    assert_rel(r.sigma_HG[0] * 1e-6, 1338.30, 2e-3);
+    assert_rel(r.sigma_HG[1] * 1e-6, 1387.31, 2e-3);
+    assert_rel(r.sigma_HP[0] * 1e-6, 1070.64, 2e-3);
+    assert_near(r.S_H[0], 1.81, 0.006);
+    assert_near(r.S_H[1], 1.88, 0.006);
+}
+
 /* V6 note: the K_Halpha formula with f_pb 15.9 um gives 1.020. */
 static void v6_K_Halpha_formula(void **st)
 {
@@ -323,7 +358,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(v5_geometry_and_stiffness), cmocka_unit_test(v5_pitting),
         cmocka_unit_test(v6_geometry),               cmocka_unit_test(v6_root),
-        cmocka_unit_test(v6_K_Halpha_formula),       cmocka_unit_test(root_limits),
+        cmocka_unit_test(v6_K_Halpha_formula),       cmocka_unit_test(v6_pitting),       cmocka_unit_test(root_limits),
         cmocka_unit_test(internal_gear_root),        cmocka_unit_test(life_factors),
         cmocka_unit_test(iso1328),
     };
