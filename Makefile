@@ -78,10 +78,10 @@ valgrind: deps
 run: deps
 	@$(MAKE) --no-print-directory $(BUILD)/meshtune
 	@mkdir -p results/wt1700
-	$(BUILD)/meshtune rate configs/wt1700.yaml --out results/wt1700
-	$(BUILD)/meshtune rate configs/wt1700-redesign.yaml --out results/wt1700-redesign
-	@echo "rating sheets: results/wt1700/rate.txt, results/wt1700/rate.json," \
-	      "results/wt1700-redesign/rate.txt"
+	$(BUILD)/meshtune rate configs/wt1700.yaml --out results/wt1700 --quiet
+	$(BUILD)/meshtune rate configs/wt1700-redesign.yaml --out results/wt1700-redesign --quiet
+	@sed -n '1,15p' results/wt1700/rate.txt
+	@echo "rating sheets: results/wt1700/rate.txt (and .json), results/wt1700-redesign/rate.txt (and .json)"
 
 bench: deps
 	@$(MAKE) --no-print-directory $(BUILD)/bench_rate
