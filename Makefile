@@ -19,7 +19,7 @@ SAN_OBJ  = $(patsubst src/%.c,$(BUILD)/san/%.o,$(CORE_SRC))
 TESTS    = $(patsubst tests/%.c,$(BUILD)/san/tests/%,$(TEST_SRC))
 VG_TESTS = $(patsubst tests/%.c,$(BUILD)/vg/tests/%,$(wildcard tests/unit/test_*.c))
 
-.PHONY: all deps test run bench clean valgrind
+.PHONY: all deps test run bench clean valgrind validate
 all: $(BUILD)/meshtune
 
 deps:
@@ -43,11 +43,11 @@ $(BUILD)/meshtune: $(CLI_SRC) $(BUILD)/libmeshtune.a $(HDRS)
 $(BUILD)/san/meshtune: $(CLI_SRC) $(BUILD)/san/libmeshtune.a $(HDRS)
 	$(CC) $(STD) $(WARN) -O1 -g $(SAN) $(CPPFLAGS) $(CLI_SRC) $(BUILD)/san/libmeshtune.a $(LDLIBS) -o $@
 
-$(BUILD)/san/tests/%: tests/%.c $(BUILD)/san/libmeshtune.a $(HDRS) tests/testutil.h
+$(BUILD)/san/tests/%: tests/%.c $(BUILD)/san/libmeshtune.a $(HDRS) tests/testutil.h tests/validation_cases.h
 	@mkdir -p $(dir $@)
 	$(CC) $(STD) $(WARN) -O1 -g $(SAN) $(CPPFLAGS) -Itests $< $(BUILD)/san/libmeshtune.a $(LDLIBS) -lcmocka -o $@
 
-$(BUILD)/vg/tests/%: tests/%.c $(BUILD)/libmeshtune.a $(HDRS) tests/testutil.h
+$(BUILD)/vg/tests/%: tests/%.c $(BUILD)/libmeshtune.a $(HDRS) tests/testutil.h tests/validation_cases.h
 	@mkdir -p $(dir $@)
 	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) -Itests $< $(BUILD)/libmeshtune.a $(LDLIBS) -lcmocka -o $@
 
@@ -89,6 +89,13 @@ bench: deps
 	$(BUILD)/bench_rate
 
 $(BUILD)/bench_rate: scripts/bench_rate.c $(BUILD)/libmeshtune.a $(HDRS)
+	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) $< $(BUILD)/libmeshtune.a $(LDLIBS) -o $@
+
+validate: deps
+	@$(MAKE) --no-print-directory $(BUILD)/validate
+	@$(BUILD)/validate
+
+$(BUILD)/validate: scripts/validate.c tests/validation_cases.h $(BUILD)/libmeshtune.a $(HDRS)
 	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) $< $(BUILD)/libmeshtune.a $(LDLIBS) -o $@
 
 clean:

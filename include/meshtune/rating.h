@@ -74,7 +74,7 @@ typedef struct {
     double sigma_H[2], Z_NT[2], N_L[2], sigma_HG[2], sigma_HP[2], S_H[2];
     /* ISO 6336-3 */
     double Y_beta, Y_DT, Y_X[2];
-    double s_Fn[2], h_Fe[2], rho_F[2], alpha_Fen[2], d_en[2], q_s[2]; /* m, rad */
+    double s_Fn[2], h_Fe[2], h_Fe_E[2], rho_F[2], alpha_Fen[2], alpha_Fen_E[2], d_en[2], q_s[2]; /* m, rad */
     double Y_F[2], Y_S[2], Y_B[2], Y_NT[2], Y_delta[2], Y_R[2], Y_M[2];
     double sigma_F0[2], sigma_F[2], sigma_FG[2], sigma_FP[2], S_F[2];
     double eps_alpha_n;
@@ -102,6 +102,8 @@ double mt_iso6336_Y_NT(mt_treatment t, double N_L, double life_limit);
  * rack (30 deg tangent); d_an, d_en from the caller. All lengths in m. */
 typedef struct {
     double s_Fn, h_Fe, rho_F, alpha_Fen, d_en, Y_F, Y_S, q_s;
+    double h_Fe_E, alpha_Fen_E; /* bending arm and load angle with the upper generating
+                                   shift x_E (= h_Fe, alpha_Fen without one) */
 } mt_root_form;
 mt_status mt_iso6336_root_form(const mt_pair_geom *pg, const mt_pair_spec *ps, int gear,
                                mt_root_form *rf, mt_error *err);

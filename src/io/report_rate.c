@@ -127,6 +127,12 @@ static void mesh_text(FILE *fp, const mt_gearbox *gb, const mt_mesh *m)
     row2(fp, "stress correction factor Y_S", "", "%.4f", r->Y_S[0], r->Y_S[1]);
     row2(fp, "root chord s_Fn", "mm", "%.3f", r->s_Fn[0] * 1e3, r->s_Fn[1] * 1e3);
     row2(fp, "bending arm h_Fe", "mm", "%.3f", r->h_Fe[0] * 1e3, r->h_Fe[1] * 1e3);
+    if (r->h_Fe_E[0] != r->h_Fe[0] || r->h_Fe_E[1] != r->h_Fe[1])
+    {
+        row2(fp, "h_Fe at upper generating shift x_E", "mm", "%.3f", r->h_Fe_E[0] * 1e3, r->h_Fe_E[1] * 1e3);
+        row2(fp, "alpha_Fen at upper generating shift", "deg", "%.3f", r->alpha_Fen_E[0] * DEG,
+             r->alpha_Fen_E[1] * DEG);
+    }
     row2(fp, "root radius rho_F", "mm", "%.3f", r->rho_F[0] * 1e3, r->rho_F[1] * 1e3);
     row2(fp, "load angle alpha_Fen", "deg", "%.3f", r->alpha_Fen[0] * DEG, r->alpha_Fen[1] * DEG);
     row1(fp, "helix factor Y_beta", "", "%.4f", r->Y_beta);

@@ -407,6 +407,8 @@ mt_status mt_rate_pair(const mt_pair_spec *ps, const mt_pair_geom *pg, const mt_
             return s;
         r->s_Fn[i] = rf.s_Fn;
         r->h_Fe[i] = rf.h_Fe;
+        r->h_Fe_E[i] = rf.h_Fe_E;
+        r->alpha_Fen_E[i] = rf.alpha_Fen_E;
         r->rho_F[i] = rf.rho_F;
         r->alpha_Fen[i] = rf.alpha_Fen;
         r->d_en[i] = rf.d_en;

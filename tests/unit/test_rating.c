@@ -5,38 +5,7 @@
 
 #include "meshtune/rating.h"
 
-static mt_material steel(void)
-{
-    mt_material m = {MT_TREAT_CASE_CARBURIZED, 1500e6, 430e6, 206000e6, 0.3, 7830, 0};
-    return m;
-}
-
-static mt_pair_spec v5_spec(void)
-{
-    mt_pair_spec s = {0};
-    s.m_n = 8e-3; s.alpha_n = 20 * DEG; s.beta = 15.8 * DEG;
-    mt_rack D = {1.0, 1.4, 0.39}; /* h_fP* 1.4 (validation.md V5) */
-    int z[2] = {17, 103}; double x[2] = {0.145, 0.0};
-    for (int i = 0; i < 2; i++) {
-        s.g[i].z = z[i]; s.g[i].x = x[i]; s.g[i].b = 100e-3; s.g[i].rack = D; s.g[i].x_E = NAN;
-    }
-    return s;
-}
-
-static mt_rating_input v5_input(void)
-{
-    mt_rating_input in;
-    mt_rating_input_defaults(&in);
-    in.mat[0] = in.mat[1] = steel();
-    in.T1 = 9000; in.n1 = 360; in.K_A = 1.0; in.life_h = 50000; in.nu40 = 320;
-    in.Ra[0] = in.Ra[1] = 1.0e-6; in.Rz_root[0] = in.Rz_root[1] = 10e-6;
-    in.grade = 5; in.C_a = 70e-6; in.S_Hmin = 1.0; in.S_Fmin = 1.0; in.life_limit = 0.85;
-    in.bore[0] = in.bore[1] = 0;
-    /* K_Hbeta = 1.16 is the example's value; it rests on shaft and helix data that
-     * validation.md does not give, so it is set here, and K_Fbeta is computed from it. */
-    in.K_Hbeta = 1.16;
-    return in;
-}
+#include "validation_cases.h"
 
 static void v5_geometry_and_stiffness(void **st)
 {
@@ -96,36 +65,6 @@ static void v5_pitting(void **st)
     assert_rel(r.S_H[1], 1.08696, 5e-3);
 }
 
-/* V6: NREL 5 MW stage 3, KISSsoft 03/2017, ISO 6336:2006 method B. */
-static mt_pair_spec v6_spec(void)
-{
-    mt_pair_spec s = {0};
-    s.m_n = 14e-3; s.alpha_n = 20 * DEG; s.beta = 10 * DEG;
-    int z[2] = {24, 95}; double x[2] = {0.4800, 0.6691};
-    for (int i = 0; i < 2; i++) {
-        s.g[i].z = z[i]; s.g[i].x = x[i]; s.g[i].b = 360e-3; s.g[i].rack = mt_rack_iso53a();
-        s.g[i].k_mn = -0.938e-3; s.g[i].x_E = NAN;
-    }
-    s.g[0].x_E = 0.4672; /* upper generating shift: validation.md V6 notes */
-    return s;
-}
-
-static mt_rating_input v6_input(void)
-{
-    mt_rating_input in;
-    mt_rating_input_defaults(&in);
-    in.mat[0] = in.mat[1] = steel();
-    in.T1 = 40953.0; in.n1 = 1165.9; in.K_A = 1.25; in.life_h = 175200; in.nu40 = 320;
-    in.Ra[0] = in.Ra[1] = 0.8e-6; in.Rz_root[0] = in.Rz_root[1] = 20e-6;
-    in.grade = 6; in.f_pb = 15.9e-6; in.f_falpha = 22e-6; in.C_a = 2.0e-6;
-    in.S_Hmin = 1.0; in.S_Fmin = 1.56; in.life_limit = 0.85;
-    in.bore[0] = 179.10e-3; in.bore[1] = 1193.32e-3;
-    in.web_ratio = 0.25; in.rim_ratio = 5.0; /* report: C_R 0.898 (b_s/b 0.250, s_R/m_n 5.000) */
-    in.K_Hbeta = 1.150;  /* set by the user in the report */
-    in.K_Halpha = 1.069; /* a report setting (validation.md: do not test it) */
-    return in;
-}
-
 static void v6_geometry(void **st)
 {
     (void)st;
@@ -174,10 +113,10 @@ static void v6_root(void **st)
     const double Yd[2] = {1.001, 1.005}, YNT[2] = {0.850, 0.870};
     const double sFG[2] = {637.15, 654.72}, sFP[2] = {408.43, 419.69}, SF[2] = {3.26, 3.09};
     for (int i = 0; i < 2; i++) {
-        assert_rel(r.Y_F[i], YF[i], 2e-3);
-        assert_near(r.Y_S[i], YS[i], 0.01);
-        assert_near(r.alpha_Fen[i] / DEG, aFen[i], 0.01);
-        assert_rel(r.h_Fe[i] * 1e3, hF[i], 2e-3);
+        assert_rel(r.Y_F[i], YF[i], 2e-4);
+        assert_near(r.Y_S[i], YS[i], 2e-4);
+        assert_near(r.alpha_Fen_E[i] / DEG, aFen[i], 0.01);
+        assert_rel(r.h_Fe_E[i] * 1e3, hF[i], 2e-3); /* printed h_F: x_E in gamma_e */
         assert_near(r.s_Fn[i] * 1e3, sFn[i], 0.01);
         assert_near(r.rho_F[i] * 1e3, rhoF[i], 0.01);
         assert_near(r.d_en[i] * 1e3, den[i], 0.002);
