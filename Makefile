@@ -5,11 +5,11 @@ STD      = -std=c11 -D_XOPEN_SOURCE=700
 WARN     = -Wall -Wextra -Wpedantic -Werror
 CFLAGS  ?= -O2 -g
 CPPFLAGS = -Iinclude -Isrc
-LDLIBS   = -lcyaml -lyaml -lm
+LDLIBS   = -lcyaml -lyaml -llapacke -lopenblas -lm
 SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
 BUILD    = build
-CORE_SRC = $(wildcard src/common/*.c src/geometry/*.c src/rating/*.c src/model/*.c src/io/*.c)
+CORE_SRC = $(wildcard src/common/*.c src/geometry/*.c src/rating/*.c src/model/*.c src/modal/*.c src/io/*.c)
 CLI_SRC  = $(wildcard src/cli/*.c)
 TEST_SRC = $(wildcard tests/unit/test_*.c tests/e2e/test_*.c)
 HDRS     = $(wildcard include/meshtune/*.h src/*/*.h)

@@ -92,3 +92,8 @@ stages:                          # from the rotor to the generator
     wheel:  {teeth: 90, shift: 0.1062, face_width_mm: 180, material: 18CrNiMo7-6,
              flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}
     bearings: {pinion_N_per_m: 1.5e9, wheel_N_per_m: 1.5e9}
+
+damping: {modal_ratio: 0.02}     # ASSUMED for the model's own modes (the paper's list is ~0.02)
+
+external_modes:                  # the paper's flexible multi-body eigenvalues after the redesign (Fig. 10)
+  - {file: paper-modes-optimized.csv, label: paper-fig10}

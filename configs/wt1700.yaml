@@ -90,3 +90,8 @@ stages:                          # from the rotor to the generator
     wheel:  {teeth: 127, shift: -0.2346, face_width_mm: 180, material: 18CrNiMo7-6,
              flank_roughness_Ra_um: 0.6, root_roughness_Rz_um: 10}
     bearings: {pinion_N_per_m: 1.5e9, wheel_N_per_m: 1.5e9}
+
+damping: {modal_ratio: 0.02}     # ASSUMED for the model's own modes (the paper's list is ~0.02)
+
+external_modes:                  # the paper's flexible multi-body eigenvalues (Fig. 8)
+  - {file: paper-modes-original.csv, label: paper-fig8}

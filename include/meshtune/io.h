@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 
+#include "meshtune/modal.h"
 #include "meshtune/model.h"
 
 /* Loads and validates a gearbox config. On failure err names the file, the field
@@ -15,5 +16,15 @@ mt_status mt_config_load(const char *file, mt_gearbox *gb, mt_error *err);
 /* Rating sheet of every mesh, as text or JSON. */
 mt_status mt_write_rating_text(FILE *fp, const mt_gearbox *gb, const mt_gearbox_rating *r);
 mt_status mt_write_rating_json(FILE *fp, const mt_gearbox *gb, const mt_gearbox_rating *r);
+
+/* Reads an external mode list (CSV, see mt_ext_list in modal.h). A relative file
+ * name is taken relative to the config file's folder. */
+mt_status mt_ext_modes_load(const char *config_file, const mt_ext_source *src, mt_ext_list *out, mt_error *err);
+
+typedef enum { MT_FMT_TEXT = 0, MT_FMT_CSV, MT_FMT_JSON } mt_format;
+
+/* The mode table: model modes merged with the external lists, by frequency. */
+mt_status mt_write_modes(FILE *fp, mt_format fmt, const mt_gearbox *gb, const mt_model *m, const mt_modes *md,
+                         const mt_ext_list *ext, int n_ext, int shapes);
 
 #endif

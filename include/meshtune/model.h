@@ -42,6 +42,8 @@ typedef struct {
     char name[MT_NAME_LEN];
     mt_stage_kind kind;
     int planets;
+    double k_mesh[2];           /* N/m: parallel [0]; planetary sun/planet [0], planet/ring [1]; NaN = ISO */
+    double ring_radial_k, ring_torsional_k; /* ring support; NaN = fixed to the housing */
     double m_n, alpha_n, beta;  /* m, rad, rad */
     mt_rack rack;
     int grade;
@@ -105,6 +107,7 @@ typedef struct {
     double rotor_inertia, main_shaft_k, generator_inertia, coupling_k;
     int n_ext;
     mt_ext_source ext[MT_MAX_EXT_SOURCES];
+    double modal_damping, mesh_damping;   /* ratios; defaults 0.02 and 0 */
     mt_search_cfg search;
 } mt_gearbox;
 
@@ -145,6 +148,107 @@ typedef struct {
  * conditions, given centre distances held, geometry that exists). On failure the
  * error's path names the offending field (stages[1].ring.teeth). */
 mt_status mt_gearbox_check(const mt_gearbox *gb, mt_error *err);
+
+/* ---- drivetrain model: lumped bodies and springs (energy form) ---- */
+
+typedef enum { MT_FID_TORSIONAL = 0, MT_FID_PLANAR = 1 } mt_fidelity;
+typedef enum { MT_SPRING_MESH = 0, MT_SPRING_BEARING, MT_SPRING_SHAFT, MT_SPRING_SUPPORT } mt_spring_kind;
+typedef enum {
+    MT_BODY_ROTOR = 0, MT_BODY_CARRIER, MT_BODY_SUN, MT_BODY_PLANET, MT_BODY_RING,
+    MT_BODY_PINION, MT_BODY_WHEEL, MT_BODY_GENERATOR, MT_BODY_OTHER
+} mt_body_role;
+
+#define MT_SPRING_NNZ 8
+#define MT_LABEL_LEN 48
+
+/* A spring stores k and the gradient v of its deflection in the DOFs: its energy is
+ * k (v . q)^2 / 2, so it adds k v v^T to K (and c v v^T to C). */
+typedef struct {
+    char label[MT_LABEL_LEN];
+    mt_spring_kind kind;
+    double k, c;          /* N/m or N m/rad; damping coefficient (0 if none) */
+    int nnz;
+    int dof[MT_SPRING_NNZ];
+    double v[MT_SPRING_NNZ];
+    int group;            /* mesh group (one per gearbox mesh, all its planets), -1 if none */
+} mt_spring;
+
+typedef struct {
+    char label[MT_LABEL_LEN];  /* e.g. stage1.planet2 */
+    mt_body_role role;
+    int stage;                 /* -1 for rotor and generator */
+    int first_dof, ndof;       /* torsional: theta; planar: x, y, theta */
+    int central;               /* sun, ring, carrier of a planetary stage */
+    double mass, inertia;      /* kg, kg m^2 */
+    double r_c;                /* carrier: radius of the planet centres, m */
+} mt_body;
+
+typedef struct {
+    char name[2 * MT_NAME_LEN];  /* "planetary1 sun/planet" */
+    int stage;
+    mt_mesh_role role;
+    int teeth;                   /* tooth count that sets the mesh frequency with n_ref */
+} mt_mesh_group;
+
+typedef struct mt_model mt_model;
+struct mt_model {
+    mt_fidelity fidelity;
+    int n;                       /* DOFs */
+    char (*dof_label)[MT_LABEL_LEN];
+    double *mass;                /* diagonal of M (kg or kg m^2) */
+    int nbody, cap_body;
+    mt_body *bodies;
+    int nspring, cap_spring;
+    mt_spring *springs;
+    int ngroup;
+    mt_mesh_group groups[MT_MAX_MESHES];
+    int nplanetary;              /* planetary stages (families) */
+};
+
+mt_model *mt_model_create(mt_fidelity f);
+void mt_model_destroy(mt_model *m);
+
+/* Low-level builders (used by the gearbox builder and by tests with published
+ * parameters). Return the body index, or a negative status. */
+int mt_model_add_body(mt_model *m, const char *label, mt_body_role role, int stage, int central,
+                      double mass, double inertia, mt_error *err);
+mt_status mt_model_add_spring(mt_model *m, const mt_spring *s, mt_error *err);
+
+/* Lin & Parker (1999) planetary stage in the frame of the carrier, without
+ * gyroscopic terms; planar fidelity uses x, y, theta per body, torsional the theta
+ * only (planet centres ride on the carrier). Radii: base radii of sun, planet, ring,
+ * and the carrier radius to the planet centres. */
+typedef struct {
+    const char *name;
+    int stage, planets;
+    double m_c, I_c, m_s, I_s, m_p, I_p, m_r, I_r;    /* kg, kg m^2 */
+    double r_c, r_bs, r_bp, r_br;                      /* m */
+    double alpha_s, alpha_r;                           /* working pressure angles, rad */
+    double k_sp, k_rp;                                 /* mesh stiffness, N/m */
+    double c_sp, c_rp;                                 /* mesh damping, N s/m */
+    double k_s, k_c, k_p, k_r;                         /* bearings (x, y), N/m; k_r < 0: ring absent (fixed) */
+    double k_ru, k_su, k_cu;                           /* torsional supports, N m/rad */
+    int group_sp, group_rp;                            /* mesh groups, -1 none */
+    int body[4];                                       /* out: carrier, sun, ring (-1 if fixed), first planet */
+} mt_planetary_params;
+mt_status mt_model_add_planetary(mt_model *m, mt_planetary_params *p, mt_error *err);
+
+typedef struct {
+    double modal_ratio;   /* zeta for every mode (0: none) */
+    double mesh_ratio;    /* zeta of each mesh spring on its equivalent mass (0: none) */
+} mt_damping;
+
+/* Whole drivetrain from the gearbox: rotor - main shaft - stages - coupling -
+ * generator. Mesh stiffness c_gamma_alpha b (ISO 6336-1) from the rating unless the
+ * config gives one; gear masses and inertias from geometry (steel blank with bore)
+ * unless given. Fails naming the body or field that is missing. */
+mt_status mt_model_from_gearbox(const mt_gearbox *gb, const mt_gearbox_rating *rating, mt_fidelity f,
+                                const mt_damping *d, mt_model **out, mt_error *err);
+
+/* Dense K and C (n x n, column-major) and the DOF vector of the kinematic rigid
+ * motion of the gear train (rotor turning by 1 rad). */
+mt_status mt_model_matrices(const mt_model *m, double *K, double *C);
+mt_status mt_model_kinematic_mode(const mt_model *m, const mt_gearbox *gb, double *q);
 
 /* Kinematics and ISO 6336 rating of every mesh at rated power and speed. */
 mt_status mt_gearbox_rate(const mt_gearbox *gb, mt_gearbox_rating *out, mt_error *err);

@@ -26,6 +26,9 @@ typedef struct { double *K_v, *K_Hbeta, *K_Halpha; } raw_factors;
 typedef struct { double *f_pb_um, *f_falpha_um, *f_Hbeta_um; } raw_dev;
 typedef struct { double mass_kg, inertia_kg_m2; } raw_carrier;
 typedef struct { double *sun_N_per_m, *planet_N_per_m, *carrier_N_per_m, *pinion_N_per_m, *wheel_N_per_m; } raw_bearings;
+typedef struct { double *sun_planet_N_per_m, *planet_ring_N_per_m, *pinion_wheel_N_per_m; } raw_kmesh;
+typedef struct { double *radial_N_per_m, *torsional_N_m_per_rad; } raw_ring_support;
+typedef struct { double *modal_ratio, *mesh_ratio; } raw_damping;
 typedef struct {
     char *name;
     int type;
@@ -39,6 +42,8 @@ typedef struct {
     raw_gear *pinion, *wheel, *sun, *planet, *ring;
     raw_carrier *carrier;
     raw_bearings *bearings;
+    raw_kmesh *mesh_stiffness;
+    raw_ring_support *ring_support;
     double *output_shaft_stiffness_N_m_per_rad;
 } raw_stage;
 typedef struct { double speed_rpm, share; } raw_bin;
@@ -87,6 +92,7 @@ typedef struct {
     unsigned stages_count;
     raw_ext *external_modes;
     unsigned external_modes_count;
+    raw_damping *damping;
     raw_search *search;
 } raw_config;
 
@@ -128,6 +134,14 @@ static const cyaml_schema_field_t bearings_f[] = {
     OFLT("carrier_N_per_m", raw_bearings, carrier_N_per_m),
     OFLT("pinion_N_per_m", raw_bearings, pinion_N_per_m), OFLT("wheel_N_per_m", raw_bearings, wheel_N_per_m),
     CYAML_FIELD_END};
+static const cyaml_schema_field_t kmesh_f[] = {
+    OFLT("sun_planet_N_per_m", raw_kmesh, sun_planet_N_per_m), OFLT("planet_ring_N_per_m", raw_kmesh, planet_ring_N_per_m),
+    OFLT("pinion_wheel_N_per_m", raw_kmesh, pinion_wheel_N_per_m), CYAML_FIELD_END};
+static const cyaml_schema_field_t ring_support_f[] = {
+    OFLT("radial_N_per_m", raw_ring_support, radial_N_per_m),
+    OFLT("torsional_N_m_per_rad", raw_ring_support, torsional_N_m_per_rad), CYAML_FIELD_END};
+static const cyaml_schema_field_t damping_f[] = {
+    OFLT("modal_ratio", raw_damping, modal_ratio), OFLT("mesh_ratio", raw_damping, mesh_ratio), CYAML_FIELD_END};
 static const cyaml_strval_t stage_types[] = {{"parallel", MT_STAGE_PARALLEL}, {"planetary", MT_STAGE_PLANETARY}};
 static const cyaml_schema_field_t stage_f[] = {
     CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_stage, name, 1, MT_NAME_LEN - 1),
@@ -151,6 +165,8 @@ static const cyaml_schema_field_t stage_f[] = {
     CYAML_FIELD_MAPPING_PTR("ring", OPT, raw_stage, ring, gear_f),
     CYAML_FIELD_MAPPING_PTR("carrier", OPT, raw_stage, carrier, carrier_f),
     CYAML_FIELD_MAPPING_PTR("bearings", OPT, raw_stage, bearings, bearings_f),
+    CYAML_FIELD_MAPPING_PTR("mesh_stiffness", OPT, raw_stage, mesh_stiffness, kmesh_f),
+    CYAML_FIELD_MAPPING_PTR("ring_support", OPT, raw_stage, ring_support, ring_support_f),
     OFLT("output_shaft_stiffness_N_m_per_rad", raw_stage, output_shaft_stiffness_N_m_per_rad),
     CYAML_FIELD_END};
 static const cyaml_schema_value_t stage_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_stage, stage_f)};
@@ -239,6 +255,7 @@ static const cyaml_schema_field_t top_f[] = {
     CYAML_FIELD_SEQUENCE("stages", CYAML_FLAG_POINTER, raw_config, stages, &stage_v, 1, MT_MAX_STAGES),
     CYAML_FIELD_SEQUENCE("external_modes", CYAML_FLAG_POINTER | OPT, raw_config, external_modes, &ext_v, 1,
                          MT_MAX_EXT_SOURCES),
+    CYAML_FIELD_MAPPING_PTR("damping", OPT, raw_config, damping, damping_f),
     CYAML_FIELD_MAPPING_PTR("search", OPT, raw_config, search, search_f),
     CYAML_FIELD_END};
 static const cyaml_schema_value_t top_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_config, top_f)};
@@ -446,6 +463,29 @@ static mt_status conv_stage(ctx *c, mt_gearbox *gb, const raw_stage *rs, int i, 
     for (int k = 0; k < 3; k++)
         st->bearing_k[k] = NAN;
     st->carrier_mass = st->carrier_inertia = NAN;
+    st->k_mesh[0] = st->k_mesh[1] = NAN;
+    st->ring_radial_k = st->ring_torsional_k = NAN;
+    if (rs->mesh_stiffness) {
+        const raw_kmesh *k = rs->mesh_stiffness;
+        if (st->kind == MT_STAGE_PARALLEL) {
+            if (k->sun_planet_N_per_m || k->planet_ring_N_per_m)
+                return bad(c, P("%s.mesh_stiffness", base), "pinion_wheel_N_per_m", "a parallel stage has one mesh");
+            CHK(opt_pos(c, P("%s.mesh_stiffness.pinion_wheel_N_per_m", base), k->pinion_wheel_N_per_m, 1e13, "N/m", 1, &st->k_mesh[0]));
+        } else {
+            if (k->pinion_wheel_N_per_m)
+                return bad(c, P("%s.mesh_stiffness.pinion_wheel_N_per_m", base), "sun_planet_N_per_m, planet_ring_N_per_m",
+                           "a planetary stage has sun/planet and planet/ring meshes");
+            CHK(opt_pos(c, P("%s.mesh_stiffness.sun_planet_N_per_m", base), k->sun_planet_N_per_m, 1e13, "N/m", 1, &st->k_mesh[0]));
+            CHK(opt_pos(c, P("%s.mesh_stiffness.planet_ring_N_per_m", base), k->planet_ring_N_per_m, 1e13, "N/m", 1, &st->k_mesh[1]));
+        }
+    }
+    if (rs->ring_support) {
+        if (st->kind == MT_STAGE_PARALLEL)
+            return bad(c, P("%s.ring_support", base), "no ring_support on a parallel stage", "a parallel stage has no ring");
+        CHK(opt_pos(c, P("%s.ring_support.radial_N_per_m", base), rs->ring_support->radial_N_per_m, 1e13, "N/m", 1, &st->ring_radial_k));
+        CHK(opt_pos(c, P("%s.ring_support.torsional_N_m_per_rad", base), rs->ring_support->torsional_N_m_per_rad, 1e14, "N m/rad", 1,
+                    &st->ring_torsional_k));
+    }
 
     const char *tname = st->kind == MT_STAGE_PARALLEL ? "parallel" : "planetary";
     const raw_gear *par[2] = {rs->pinion, rs->wheel};
@@ -645,6 +685,20 @@ static mt_status convert(ctx *c, const raw_config *r, mt_gearbox *gb)
                        "window %g .. %g Hz is empty", d->window_lo, d->window_hi);
     }
 
+    gb->modal_damping = 0.02;
+    gb->mesh_damping = 0.0;
+    if (r->damping) {
+        if (r->damping->modal_ratio) {
+            CHK(rng(c, "damping.modal_ratio", *r->damping->modal_ratio, 0, 0, 0.5, 0, ""));
+            gb->modal_damping = *r->damping->modal_ratio;
+        }
+        if (r->damping->mesh_ratio) {
+            CHK(rng(c, "damping.mesh_ratio", *r->damping->mesh_ratio, 0, 0, 0.5, 0, ""));
+            gb->mesh_damping = *r->damping->mesh_ratio;
+            if (!r->damping->modal_ratio)
+                gb->modal_damping = 0.0;
+        }
+    }
     mt_search_defaults(&gb->search);
     if (r->search) {
         const raw_search *s = r->search;

@@ -233,6 +233,93 @@ static void usage_errors(void **st)
     done(&r);
 }
 
+static int json_balanced(const char *s)
+{
+    int depth = 0, inq = 0;
+    for (; *s; s++) {
+        if (inq) {
+            if (*s == '\\') s++;
+            else if (*s == '"') inq = 0;
+            continue;
+        }
+        if (*s == '"') inq = 1;
+        else if (*s == '{' || *s == '[') depth++;
+        else if (*s == '}' || *s == ']') { if (--depth < 0) return 0; }
+    }
+    return depth == 0 && !inq;
+}
+
+static void modes_text(void **st)
+{
+    (void)st;
+    const char *a[] = {"modes", "configs/wt1700.yaml", NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    assert_non_null(strstr(r.out, "torsional model: 14 DOFs"));
+    assert_non_null(strstr(r.out, "covers 642.38 .. 1194.79 Hz only"));
+    assert_non_null(strstr(r.out, "931.847")); /* the paper's modes 193/194 and 195/196 */
+    assert_non_null(strstr(r.out, "940.053"));
+    assert_non_null(strstr(r.out, "planet (planetary1)"));
+    assert_non_null(strstr(r.out, "rigid"));
+    /* 14 model rows and 30 external rows, numbered */
+    int rows = 0;
+    for (const char *p = r.out; (p = strstr(p, "\n ")); p++) {
+        int k;
+        if (sscanf(p + 1, "%d", &k) == 1)
+            rows++;
+    }
+    assert_int_equal(rows, 44);
+    done(&r);
+}
+
+static void modes_planar_csv_json(void **st)
+{
+    (void)st;
+    const char *a[] = {"modes", "configs/wt1700-redesign.yaml", "--fidelity", "planar", "--format", "csv", NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 0);
+    assert_int_equal(count_lines(r.out), 1 + 38 + 30);
+    assert_non_null(strstr(r.out, "translational"));
+    assert_non_null(strstr(r.out, "paper-fig10"));
+    done(&r);
+    const char *b[] = {"modes", "configs/wt1700.yaml", "--fidelity", "planar", "--format", "json", "--shapes", NULL};
+    r = run(b);
+    assert_int_equal(r.status, 0);
+    assert_true(json_balanced(r.out));
+    assert_non_null(strstr(r.out, "\"fidelity\": \"planar\""));
+    assert_non_null(strstr(r.out, "\"dof_labels\": [\"rotor.theta\""));
+    assert_null(strstr(r.out, "nan"));
+    done(&r);
+}
+
+static void modes_out_and_errors(void **st)
+{
+    (void)st;
+    char d[300];
+    snprintf(d, sizeof d, "%s/modes", tmpdir);
+    const char *a[] = {"modes", "configs/wt1700.yaml", "--out", d, "--quiet", NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 0);
+    assert_int_equal(dir_entries(d), 3);
+    done(&r);
+    const char *b[] = {"modes", "tests/fixtures/modes/bad_ext.yaml", NULL};
+    r = run(b);
+    assert_int_equal(r.status, 2);
+    assert_string_equal(r.out, "");
+    assert_int_equal(strncmp(r.err, "meshtune: tests/fixtures/modes/bad_frequency.csv:4: ", 52), 0);
+    done(&r);
+    const char *c[] = {"modes", "tests/fixtures/modes/no_coupling.yaml", NULL};
+    r = run(c);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "hss_coupling.stiffness_N_m_per_rad"));
+    done(&r);
+    const char *e[] = {"modes", "configs/wt1700.yaml", "--fidelity", "3d", NULL};
+    r = run(e);
+    assert_int_equal(r.status, 2);
+    done(&r);
+}
+
 static int setup(void **st)
 {
     (void)st;
@@ -253,6 +340,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(rate_wt1700_text), cmocka_unit_test(rate_redesign_a_w), cmocka_unit_test(rate_json),
         cmocka_unit_test(out_dir),          cmocka_unit_test(bad_configs_exit_2), cmocka_unit_test(usage_errors),
+        cmocka_unit_test(modes_text),       cmocka_unit_test(modes_planar_csv_json),
+        cmocka_unit_test(modes_out_and_errors),
     };
     return cmocka_run_group_tests_name("cli", tests, setup, teardown);
 }

@@ -1,0 +1,253 @@
+/* Mode table writers for `meshtune modes`: the model's modes merged with external
+ * lists by frequency, marked by origin, laid out like the seed paper's eigenvalue
+ * list (sigma, zeta, damped and undamped frequency) plus mesh strain-energy shares,
+ * the family and the body with the most kinetic energy. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "meshtune/io.h"
+
+typedef struct {
+    double f;
+    int src;   /* -1 model, else external list index */
+    int idx;
+} row;
+
+static int cmp_row(const void *a, const void *b)
+{
+    const row *x = a, *y = b;
+    if (x->f != y->f)
+        return (x->f > y->f) - (x->f < y->f);
+    return (x->src > y->src) - (x->src < y->src);
+}
+
+static int top_body(const mt_modes *md, int i, double *share)
+{
+    int best = 0;
+    for (int b = 1; b < md->nbody; b++)
+        if (md->body_ke[(size_t)i * md->nbody + b] > md->body_ke[(size_t)i * md->nbody + best])
+            best = b;
+    *share = md->body_ke[(size_t)i * md->nbody + best];
+    return best;
+}
+
+static void jstr(FILE *fp, const char *s)
+{
+    fputc('"', fp);
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\')
+            fputc('\\', fp);
+        fputc(*s, fp);
+    }
+    fputc('"', fp);
+}
+
+static void jnum(FILE *fp, double v)
+{
+    if (isfinite(v))
+        fprintf(fp, "%.10g", v);
+    else
+        fprintf(fp, "null");
+}
+
+mt_status mt_write_modes(FILE *fp, mt_format fmt, const mt_gearbox *gb, const mt_model *m, const mt_modes *md,
+                         const mt_ext_list *ext, int n_ext, int shapes)
+{
+    int total = md->n;
+    for (int e = 0; e < n_ext; e++)
+        total += ext[e].n;
+    row *rows = malloc((size_t)total * sizeof *rows);
+    if (!rows)
+        return MT_ENOMEM;
+    int k = 0;
+    for (int i = 0; i < md->n; i++)
+        rows[k++] = (row){md->f[i], -1, i};
+    for (int e = 0; e < n_ext; e++)
+        for (int i = 0; i < ext[e].n; i++)
+            rows[k++] = (row){ext[e].modes[i].f, e, i};
+    qsort(rows, (size_t)total, sizeof *rows, cmp_row);
+    const int ng = md->ngroup;
+    const char *fid = m->fidelity == MT_FID_PLANAR ? "planar" : "torsional";
+
+    if (fmt == MT_FMT_TEXT) {
+        fprintf(fp, "meshtune modes: %s, %s model: %d DOFs, %d bodies, %d springs; ", gb->name, fid, m->n, m->nbody,
+                m->nspring);
+        if (md->damped_complex)
+            fprintf(fp, "damping: mesh ratio %.3f%s (complex eigenvalues)\n", gb->mesh_damping,
+                    gb->modal_damping > 0 ? " + modal" : "");
+        else
+            fprintf(fp, "damping: modal ratio %.3f\n", gb->modal_damping);
+        for (int e = 0; e < n_ext; e++)
+            fprintf(fp, "external list %s (%s): %d modes, covers %.2f .. %.2f Hz only; outside that window no "
+                        "mode listed means no data, not no mode\n",
+                    ext[e].label, ext[e].file, ext[e].n, ext[e].lo, ext[e].hi);
+        fprintf(fp, "mesh strain-energy shares [%%]:");
+        for (int g = 0; g < ng; g++)
+            fprintf(fp, " M%d = %s%s", g + 1, m->groups[g].name, g + 1 < ng ? "," : "");
+        fprintf(fp, "\n\n %4s %-12s %10s %7s %10s %11s  %-24s %2s", "#", "origin", "f_n [Hz]", "zeta", "f_d [Hz]",
+                "sigma [1/s]", "family (stage)", "m");
+        for (int g = 0; g < ng; g++)
+            fprintf(fp, " %5s%d", "M", g + 1);
+        fprintf(fp, "  largest kinetic energy\n");
+        for (int r = 0; r < total; r++) {
+            if (rows[r].src < 0) {
+                int i = rows[r].idx;
+                char fam[64];
+                if (md->family_stage[i] >= 0)
+                    snprintf(fam, sizeof fam, "%s (%.12s)", mt_family_name(md->family[i]),
+                             gb->stages[md->family_stage[i]].name);
+                else
+                    snprintf(fam, sizeof fam, "%s", mt_family_name(md->family[i]));
+                if (md->rigid[i])
+                    fprintf(fp, " %4d %-12s %10.3f %7s %10s %11s  %-24s %2d", r + 1, "model", 0.0, "-", "-", "-", fam,
+                            md->multiplicity[i]);
+                else
+                    fprintf(fp, " %4d %-12s %10.3f %7.4f %10.3f %11.3f  %-24s %2d", r + 1, "model", md->f[i],
+                            md->zeta[i], md->fd[i], md->sigma[i], fam, md->multiplicity[i]);
+                for (int g = 0; g < ng; g++)
+                    fprintf(fp, " %6.1f", 100.0 * md->group_share[(size_t)i * ng + g]);
+                double sh;
+                int b = top_body(md, i, &sh);
+                fprintf(fp, "  %s %.0f%%\n", m->bodies[b].label, 100.0 * sh);
+            } else {
+                const mt_ext_list *L = &ext[rows[r].src];
+                const mt_ext_mode *x = &L->modes[rows[r].idx];
+                double w = 2.0 * M_PI * x->f;
+                fprintf(fp, " %4d %-12.12s %10.3f %7.4f %10.3f %11.3f  %-24s %2s", r + 1, L->label, x->f, x->zeta,
+                        x->f * sqrt(1.0 - x->zeta * x->zeta), -x->zeta * w, "external", "-");
+                for (int g = 0; g < ng; g++)
+                    fprintf(fp, " %6s", "-");
+                fprintf(fp, "  mode %s, line %d, weight %.2f\n", x->label, x->line, x->weight);
+            }
+        }
+        if (shapes) {
+            fprintf(fp, "\nmode shapes (model modes, largest component = 1):\n");
+            for (int i = 0; i < md->n; i++) {
+                const double *ph = md->phi + (size_t)i * md->n;
+                double mx = 0;
+                for (int j = 0; j < md->n; j++)
+                    mx = fmax(mx, fabs(ph[j]));
+                fprintf(fp, "mode at %.3f Hz:\n", md->f[i]);
+                for (int j = 0; j < md->n; j++)
+                    fprintf(fp, "  %-36s %+9.5f\n", m->dof_label[j], ph[j] / mx);
+            }
+        }
+    } else if (fmt == MT_FMT_CSV) {
+        fprintf(fp, "index,origin,label,f_n_hz,zeta,f_d_hz,sigma_per_s,family,family_stage,multiplicity");
+        for (int g = 0; g < ng; g++)
+            fprintf(fp, ",share_%s", m->groups[g].name);
+        fprintf(fp, ",top_body,top_body_share");
+        if (shapes)
+            for (int j = 0; j < md->n; j++)
+                fprintf(fp, ",phi_%s", m->dof_label[j]);
+        fprintf(fp, "\n");
+        for (int r = 0; r < total; r++) {
+            if (rows[r].src < 0) {
+                int i = rows[r].idx;
+                double sh;
+                int b = top_body(md, i, &sh);
+                fprintf(fp, "%d,model,%d,%.6f,%.6f,%.6f,%.6f,%s,%s,%d", r + 1, i + 1, md->f[i], md->zeta[i],
+                        md->fd[i], md->sigma[i], mt_family_name(md->family[i]),
+                        md->family_stage[i] >= 0 ? gb->stages[md->family_stage[i]].name : "", md->multiplicity[i]);
+                for (int g = 0; g < ng; g++)
+                    fprintf(fp, ",%.6f", md->group_share[(size_t)i * ng + g]);
+                fprintf(fp, ",%s,%.6f", m->bodies[b].label, sh);
+                if (shapes)
+                    for (int j = 0; j < md->n; j++)
+                        fprintf(fp, ",%.8g", md->phi[(size_t)i * md->n + j]);
+            } else {
+                const mt_ext_list *L = &ext[rows[r].src];
+                const mt_ext_mode *x = &L->modes[rows[r].idx];
+                fprintf(fp, "%d,%s,%s,%.6f,%.6f,%.6f,%.6f,external,,", r + 1, L->label, x->label, x->f, x->zeta,
+                        x->f * sqrt(1.0 - x->zeta * x->zeta), -x->zeta * 2.0 * M_PI * x->f);
+                for (int g = 0; g < ng; g++)
+                    fprintf(fp, ",");
+                fprintf(fp, ",,");
+                if (shapes)
+                    for (int j = 0; j < md->n; j++)
+                        fprintf(fp, ",");
+            }
+            fprintf(fp, "\n");
+        }
+    } else {
+        fprintf(fp, "{\"gearbox\": ");
+        jstr(fp, gb->name);
+        fprintf(fp, ", \"fidelity\": \"%s\", \"dofs\": %d, \"mesh_groups\": [", fid, m->n);
+        for (int g = 0; g < ng; g++) {
+            fprintf(fp, "%s", g ? ", " : "");
+            jstr(fp, m->groups[g].name);
+        }
+        fprintf(fp, "], \"external_lists\": [");
+        for (int e = 0; e < n_ext; e++) {
+            fprintf(fp, "%s{\"label\": ", e ? ", " : "");
+            jstr(fp, ext[e].label);
+            fprintf(fp, ", \"file\": ");
+            jstr(fp, ext[e].file);
+            fprintf(fp, ", \"window_hz\": [");
+            jnum(fp, ext[e].lo);
+            fprintf(fp, ", ");
+            jnum(fp, ext[e].hi);
+            fprintf(fp, "]}");
+        }
+        fprintf(fp, "]");
+        if (shapes) {
+            fprintf(fp, ", \"dof_labels\": [");
+            for (int j = 0; j < md->n; j++) {
+                fprintf(fp, "%s", j ? ", " : "");
+                jstr(fp, m->dof_label[j]);
+            }
+            fprintf(fp, "]");
+        }
+        fprintf(fp, ", \"modes\": [");
+        for (int r = 0; r < total; r++) {
+            fprintf(fp, "%s{", r ? ", " : "");
+            if (rows[r].src < 0) {
+                int i = rows[r].idx;
+                double sh;
+                int b = top_body(md, i, &sh);
+                fprintf(fp, "\"origin\": \"model\", \"f_n_hz\": ");
+                jnum(fp, md->f[i]);
+                fprintf(fp, ", \"zeta\": ");
+                jnum(fp, md->zeta[i]);
+                fprintf(fp, ", \"f_d_hz\": ");
+                jnum(fp, md->fd[i]);
+                fprintf(fp, ", \"family\": \"%s\", \"multiplicity\": %d, \"mesh_shares\": [",
+                        mt_family_name(md->family[i]), md->multiplicity[i]);
+                for (int g = 0; g < ng; g++) {
+                    fprintf(fp, "%s", g ? ", " : "");
+                    jnum(fp, md->group_share[(size_t)i * ng + g]);
+                }
+                fprintf(fp, "], \"top_body\": ");
+                jstr(fp, m->bodies[b].label);
+                fprintf(fp, ", \"top_body_share\": ");
+                jnum(fp, sh);
+                if (shapes) {
+                    fprintf(fp, ", \"shape\": [");
+                    for (int j = 0; j < md->n; j++) {
+                        fprintf(fp, "%s", j ? ", " : "");
+                        jnum(fp, md->phi[(size_t)i * md->n + j]);
+                    }
+                    fprintf(fp, "]");
+                }
+            } else {
+                const mt_ext_list *L = &ext[rows[r].src];
+                const mt_ext_mode *x = &L->modes[rows[r].idx];
+                fprintf(fp, "\"origin\": ");
+                jstr(fp, L->label);
+                fprintf(fp, ", \"label\": ");
+                jstr(fp, x->label);
+                fprintf(fp, ", \"f_n_hz\": ");
+                jnum(fp, x->f);
+                fprintf(fp, ", \"zeta\": ");
+                jnum(fp, x->zeta);
+                fprintf(fp, ", \"weight\": ");
+                jnum(fp, x->weight);
+            }
+            fprintf(fp, "}");
+        }
+        fprintf(fp, "]}\n");
+    }
+    free(rows);
+    return ferror(fp) ? MT_EIO : MT_OK;
+}
