@@ -69,11 +69,15 @@ valgrind: deps
 	    $(BUILD)/meshtune rate configs/wt1700.yaml > /dev/null
 	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
 	    $(BUILD)/meshtune rate configs/wt1700-redesign.yaml --format json > /dev/null
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	    $(BUILD)/meshtune modes configs/wt1700.yaml --fidelity planar --shapes > /dev/null
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	    $(BUILD)/meshtune modes tests/fixtures/modes/bad_ext.yaml > /dev/null 2>&1; test $$? -eq 2
 	@for f in tests/fixtures/bad/*.yaml; do \
 	    valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
 	        $(BUILD)/meshtune rate $$f > /dev/null 2>&1; \
 	    rc=$$?; if [ $$rc -ne 2 ]; then echo "valgrind/exit $$rc on $$f"; exit 1; fi; \
-	done; echo "valgrind: clean on wt1700, wt1700-redesign and every bad fixture"
+	done; echo "valgrind: clean on the unit tests, rate and modes of wt1700, and every bad fixture"
 
 run: deps
 	@$(MAKE) --no-print-directory $(BUILD)/meshtune
@@ -84,9 +88,13 @@ run: deps
 	@echo "rating sheets: results/wt1700/rate.txt (and .json), results/wt1700-redesign/rate.txt (and .json)"
 
 bench: deps
-	@$(MAKE) --no-print-directory $(BUILD)/bench_rate
+	@$(MAKE) --no-print-directory $(BUILD)/bench_rate $(BUILD)/bench_modal
 	@sh scripts/machine.sh
 	$(BUILD)/bench_rate
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_modal
+
+$(BUILD)/bench_modal: scripts/bench_modal.c $(BUILD)/libmeshtune.a $(HDRS)
+	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) $< $(BUILD)/libmeshtune.a $(LDLIBS) -o $@
 
 $(BUILD)/bench_rate: scripts/bench_rate.c $(BUILD)/libmeshtune.a $(HDRS)
 	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) $< $(BUILD)/libmeshtune.a $(LDLIBS) -o $@
