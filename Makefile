@@ -9,7 +9,7 @@ LDLIBS   = -lcyaml -lyaml -llapacke -lopenblas -lm
 SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
 BUILD    = build
-CORE_SRC = $(wildcard src/common/*.c src/geometry/*.c src/rating/*.c src/model/*.c src/modal/*.c src/io/*.c)
+CORE_SRC = $(wildcard src/common/*.c src/geometry/*.c src/rating/*.c src/model/*.c src/modal/*.c src/dynamics/*.c src/io/*.c)
 CLI_SRC  = $(wildcard src/cli/*.c)
 TEST_SRC = $(wildcard tests/unit/test_*.c tests/e2e/test_*.c)
 HDRS     = $(wildcard include/meshtune/*.h src/*/*.h)
@@ -73,11 +73,13 @@ valgrind: deps
 	    $(BUILD)/meshtune modes configs/wt1700.yaml --fidelity planar --shapes > /dev/null
 	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
 	    $(BUILD)/meshtune modes tests/fixtures/modes/bad_ext.yaml > /dev/null 2>&1; test $$? -eq 2
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q --trace-children=no \
+	    $(BUILD)/meshtune campbell configs/wt1700.yaml --fidelity planar --out $(BUILD)/vg/campbell --quiet
 	@for f in tests/fixtures/bad/*.yaml; do \
 	    valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
 	        $(BUILD)/meshtune rate $$f > /dev/null 2>&1; \
 	    rc=$$?; if [ $$rc -ne 2 ]; then echo "valgrind/exit $$rc on $$f"; exit 1; fi; \
-	done; echo "valgrind: clean on the unit tests, rate and modes of wt1700, and every bad fixture"
+	done; echo "valgrind: clean on the unit tests, rate, modes and campbell of wt1700, and every bad fixture"
 
 run: deps
 	@$(MAKE) --no-print-directory $(BUILD)/meshtune

@@ -30,6 +30,8 @@ typedef struct {
     int *rigid;            /* 1 for rigid-body modes */
     int *family;           /* mt_family in the planetary stage with the most kinetic energy */
     int *family_stage;     /* that stage, -1 if none */
+    int *stage_family;     /* [i * MT_MAX_STAGES + s]: family of mode i in planetary stage s
+                              (MT_FAM_NONE where the stage does not take part) */
     int *multiplicity;     /* number of modes sharing this frequency */
     int nrigid;
     int damped_complex;    /* 1: from complex eigenvalues (non-proportional C) */

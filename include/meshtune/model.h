@@ -90,9 +90,19 @@ typedef struct {
     int n_modules;
     double modules[MT_MAX_MODULES]; /* m */
     mt_hunting_rule hunting;
-    double required_margin;         /* rated separation, relative */
-    int harmonics;
 } mt_search_cfg;
+
+typedef enum { MT_AXIS_OUTPUT = -1, MT_AXIS_INPUT = -2 } mt_axis_kind; /* >= 0: a stage's output shaft */
+
+typedef struct {
+    int axis;                      /* mt_axis_kind or a stage index */
+    double speed_min, speed_max;   /* sweep on the axis shaft, rpm */
+    int points;
+    int harmonics;                 /* mesh harmonics 1..H */
+    double threshold;              /* weight below which a mode does not count */
+    double required_margin;        /* relative separation at rated */
+    double zeta_floor;             /* smallest damping ratio used in A(r, zeta) */
+} mt_campbell_cfg;
 
 typedef struct {
     char name[MT_NAME_LEN];
@@ -108,6 +118,7 @@ typedef struct {
     int n_ext;
     mt_ext_source ext[MT_MAX_EXT_SOURCES];
     double modal_damping, mesh_damping;   /* ratios; defaults 0.02 and 0 */
+    mt_campbell_cfg campbell;             /* sweep and assessment settings */
     mt_search_cfg search;
 } mt_gearbox;
 

@@ -20,11 +20,13 @@ static void usage(FILE *fp)
             "commands:\n"
             "  rate CONFIG    involute geometry and ISO 6336:2006 method B rating of every mesh\n"
             "  modes CONFIG   drivetrain model and its modes, merged with the config's external mode lists\n"
+            "  campbell CONFIG  excitations over the speed range against the modes: crossings, margins,\n"
+            "                 exposure; with --out DIR: campbell.csv, crossings.csv, assessment.md, plots\n"
             "\n"
             "options:\n"
             "  --format text|json   (rate) what goes to standard output (default text)\n"
             "  --format text|csv|json  (modes)\n"
-            "  --fidelity torsional|planar  (modes) model fidelity (default torsional)\n"
+            "  --fidelity torsional|planar  (modes, campbell) model fidelity (default torsional)\n"
             "  --shapes             (modes) also print the mode shapes\n"
             "  --out DIR            also write the results into DIR (rate.txt and rate.json; modes.txt,\n"
             "                       modes.csv and modes.json)\n"
@@ -194,127 +196,222 @@ static mt_status modes_write(FILE *fp, const void *c)
     return mt_write_modes(fp, x->fmt, x->gb, x->m, x->md, x->ext, x->n_ext, x->shapes);
 }
 
-static int cmd_modes(int argc, char **argv)
+/* Config -> rating -> drivetrain model -> modes -> external lists: shared by modes
+ * and campbell. Returns the exit status (0 on success) after printing any error. */
+typedef struct {
+    mt_gearbox *gb;
+    mt_gearbox_rating *r;
+    mt_model *m;
+    mt_modes *md;
+    mt_ext_list ext[MT_MAX_EXT_SOURCES];
+    int n_ext;
+} pipeline;
+
+static void pipeline_free(pipeline *p)
 {
-    const char *config = NULL, *out = NULL, *format = "text", *fidelity = "torsional";
-    int quiet = 0, shapes = 0;
+    for (int i = 0; i < MT_MAX_EXT_SOURCES; i++)
+        mt_ext_list_free(&p->ext[i]);
+    mt_modes_destroy(p->md);
+    mt_model_destroy(p->m);
+    free(p->gb);
+    free(p->r);
+    memset(p, 0, sizeof *p);
+}
+
+static int pipeline_run(const char *config, mt_fidelity fid, pipeline *p)
+{
+    mt_error e;
+    memset(p, 0, sizeof *p);
+    p->gb = calloc(1, sizeof *p->gb);
+    p->r = calloc(1, sizeof *p->r);
+    if (!p->gb || !p->r) {
+        fprintf(stderr, "meshtune: out of memory\n");
+        return 1;
+    }
+    if (mt_config_load(config, p->gb, &e) != MT_OK)
+        return report_error(&e);
+    mt_damping dmp = {p->gb->modal_damping, p->gb->mesh_damping};
+    if (mt_gearbox_rate(p->gb, p->r, &e) != MT_OK || mt_model_from_gearbox(p->gb, p->r, fid, &dmp, &p->m, &e) != MT_OK ||
+        mt_modes_solve(p->m, &dmp, &p->md, &e) != MT_OK) {
+        if (!e.file[0])
+            snprintf(e.file, sizeof e.file, "%s", config);
+        return report_error(&e);
+    }
+    for (; p->n_ext < p->gb->n_ext; p->n_ext++)
+        if (mt_ext_modes_load(config, &p->gb->ext[p->n_ext], &p->ext[p->n_ext], &e) != MT_OK)
+            return report_error(&e);
+    return 0;
+}
+
+typedef struct {
+    const char *config, *out, *format, *fidelity;
+    int quiet, shapes;
+} opts;
+
+/* Parses the options shared by modes and campbell; 0 on success. */
+static int parse_opts(const char *cmd, int argc, char **argv, opts *o)
+{
+    o->config = o->out = NULL;
+    o->format = "text";
+    o->fidelity = "torsional";
+    o->quiet = o->shapes = 0;
     for (int i = 0; i < argc; i++) {
         if (!strcmp(argv[i], "--format") && i + 1 < argc)
-            format = argv[++i];
+            o->format = argv[++i];
         else if (!strcmp(argv[i], "--fidelity") && i + 1 < argc)
-            fidelity = argv[++i];
+            o->fidelity = argv[++i];
         else if (!strcmp(argv[i], "--out") && i + 1 < argc)
-            out = argv[++i];
+            o->out = argv[++i];
         else if (!strcmp(argv[i], "--quiet"))
-            quiet = 1;
+            o->quiet = 1;
         else if (!strcmp(argv[i], "--shapes"))
-            shapes = 1;
+            o->shapes = 1;
         else if (argv[i][0] == '-' && argv[i][1]) {
-            fprintf(stderr, "meshtune modes: unknown option '%s'\n", argv[i]);
+            fprintf(stderr, "meshtune %s: unknown option '%s'\n", cmd, argv[i]);
             usage(stderr);
             return 2;
-        } else if (!config)
-            config = argv[i];
+        } else if (!o->config)
+            o->config = argv[i];
         else {
-            fprintf(stderr, "meshtune modes: one CONFIG only ('%s' is extra)\n", argv[i]);
+            fprintf(stderr, "meshtune %s: one CONFIG only ('%s' is extra)\n", cmd, argv[i]);
             return 2;
         }
     }
-    if (!config) {
-        fprintf(stderr, "meshtune modes: missing CONFIG\n");
+    if (!o->config) {
+        fprintf(stderr, "meshtune %s: missing CONFIG\n", cmd);
         usage(stderr);
         return 2;
     }
+    if (strcmp(o->fidelity, "torsional") && strcmp(o->fidelity, "planar")) {
+        fprintf(stderr, "meshtune %s: --fidelity '%s' is not one of: torsional, planar\n", cmd, o->fidelity);
+        return 2;
+    }
+    return 0;
+}
+
+static int cmd_modes(int argc, char **argv)
+{
+    opts o;
+    int rc = parse_opts("modes", argc, argv, &o);
+    if (rc)
+        return rc;
     mt_format fmt;
-    if (!strcmp(format, "text"))
+    if (!strcmp(o.format, "text"))
         fmt = MT_FMT_TEXT;
-    else if (!strcmp(format, "csv"))
+    else if (!strcmp(o.format, "csv"))
         fmt = MT_FMT_CSV;
-    else if (!strcmp(format, "json"))
+    else if (!strcmp(o.format, "json"))
         fmt = MT_FMT_JSON;
     else {
-        fprintf(stderr, "meshtune modes: --format '%s' is not one of: text, csv, json\n", format);
+        fprintf(stderr, "meshtune modes: --format '%s' is not one of: text, csv, json\n", o.format);
         return 2;
     }
-    mt_fidelity fid;
-    if (!strcmp(fidelity, "torsional"))
-        fid = MT_FID_TORSIONAL;
-    else if (!strcmp(fidelity, "planar"))
-        fid = MT_FID_PLANAR;
-    else {
-        fprintf(stderr, "meshtune modes: --fidelity '%s' is not one of: torsional, planar\n", fidelity);
-        return 2;
-    }
-    mt_gearbox *gb = calloc(1, sizeof *gb);
-    mt_gearbox_rating *r = calloc(1, sizeof *r);
-    mt_ext_list ext[MT_MAX_EXT_SOURCES];
-    int n_ext = 0, rc = 0;
-    mt_model *m = NULL;
-    mt_modes *md = NULL;
-    mt_error e;
-    memset(ext, 0, sizeof ext);
-    if (!gb || !r) {
-        fprintf(stderr, "meshtune: out of memory\n");
-        rc = 1;
+    pipeline p;
+    mt_fidelity fid = strcmp(o.fidelity, "planar") ? MT_FID_TORSIONAL : MT_FID_PLANAR;
+    if ((rc = pipeline_run(o.config, fid, &p)))
         goto done;
-    }
-    if (mt_config_load(config, gb, &e) != MT_OK) {
-        rc = report_error(&e);
-        goto done;
-    }
-    if (mt_gearbox_rate(gb, r, &e) != MT_OK) {
-        if (!e.file[0])
-            snprintf(e.file, sizeof e.file, "%s", config);
-        rc = report_error(&e);
-        goto done;
-    }
-    mt_damping dmp = {gb->modal_damping, gb->mesh_damping};
-    if (mt_model_from_gearbox(gb, r, fid, &dmp, &m, &e) != MT_OK) {
-        if (!e.file[0])
-            snprintf(e.file, sizeof e.file, "%s", config);
-        rc = report_error(&e);
-        goto done;
-    }
-    if (mt_modes_solve(m, &dmp, &md, &e) != MT_OK) {
-        if (!e.file[0])
-            snprintf(e.file, sizeof e.file, "%s", config);
-        rc = report_error(&e);
-        goto done;
-    }
-    for (; n_ext < gb->n_ext; n_ext++)
-        if (mt_ext_modes_load(config, &gb->ext[n_ext], &ext[n_ext], &e) != MT_OK) {
-            rc = report_error(&e);
-            goto done;
-        }
-    modes_ctx x = {gb, m, md, ext, n_ext, shapes, fmt};
-    if (out) {
-        if (mkdir_p(out)) {
-            fprintf(stderr, "meshtune: %s: cannot create directory: %s\n", out, strerror(errno));
+    modes_ctx x = {p.gb, p.m, p.md, p.ext, p.n_ext, o.shapes, fmt};
+    if (o.out) {
+        if (mkdir_p(o.out)) {
+            fprintf(stderr, "meshtune: %s: cannot create directory: %s\n", o.out, strerror(errno));
             rc = 2;
             goto done;
         }
         modes_ctx y = x;
         y.fmt = MT_FMT_TEXT;
-        if ((rc = write_atomic(out, "modes.txt", modes_write, &y)))
+        if ((rc = write_atomic(o.out, "modes.txt", modes_write, &y)))
             goto done;
         y.fmt = MT_FMT_CSV;
-        if ((rc = write_atomic(out, "modes.csv", modes_write, &y)))
+        if ((rc = write_atomic(o.out, "modes.csv", modes_write, &y)))
             goto done;
         y.fmt = MT_FMT_JSON;
-        if ((rc = write_atomic(out, "modes.json", modes_write, &y)))
+        if ((rc = write_atomic(o.out, "modes.json", modes_write, &y)))
             goto done;
     }
-    if (!quiet && (modes_write(stdout, &x) != MT_OK || fflush(stdout) != 0)) {
+    if (!o.quiet && (modes_write(stdout, &x) != MT_OK || fflush(stdout) != 0)) {
         fprintf(stderr, "meshtune: cannot write to standard output\n");
         rc = 1;
     }
 done:
-    for (int i = 0; i < MT_MAX_EXT_SOURCES; i++)
-        mt_ext_list_free(&ext[i]);
-    mt_modes_destroy(md);
-    mt_model_destroy(m);
-    free(gb);
-    free(r);
+    pipeline_free(&p);
+    return rc;
+}
+
+static mt_status camp_csv(FILE *fp, const void *c) { return mt_write_campbell_csv(fp, c); }
+static mt_status camp_cross(FILE *fp, const void *c) { return mt_write_crossings_csv(fp, c); }
+static mt_status camp_md(FILE *fp, const void *c) { return mt_write_assessment_md(fp, c); }
+
+static int cmd_campbell(int argc, char **argv)
+{
+    opts o;
+    int rc = parse_opts("campbell", argc, argv, &o);
+    if (rc)
+        return rc;
+    if (strcmp(o.format, "text") && strcmp(o.format, "md")) {
+        fprintf(stderr, "meshtune campbell: --format '%s' is not one of: text, md\n", o.format);
+        return 2;
+    }
+    pipeline p;
+    mt_excitation_set set;
+    mt_assessment a;
+    mt_profile prof;
+    mt_error e;
+    memset(&set, 0, sizeof set);
+    memset(&a, 0, sizeof a);
+    mt_fidelity fid = strcmp(o.fidelity, "planar") ? MT_FID_TORSIONAL : MT_FID_PLANAR;
+    if ((rc = pipeline_run(o.config, fid, &p)))
+        goto done;
+    const mt_campbell_cfg *cfg = &p.gb->campbell;
+    if (mt_excitations_build(p.gb, p.r, p.m, p.md, p.ext, p.n_ext, cfg, &set, &e) != MT_OK ||
+        mt_profile_build(p.gb, set.rated_axis / p.gb->op.rated_speed, &prof, &e) != MT_OK ||
+        mt_assess(&set, cfg, &prof, -1, &a, &e) != MT_OK) {
+        if (!e.file[0])
+            snprintf(e.file, sizeof e.file, "%s", o.config);
+        rc = report_error(&e);
+        goto done;
+    }
+    char axis[MT_NAME_LEN + 16];
+    if (cfg->axis == MT_AXIS_OUTPUT)
+        snprintf(axis, sizeof axis, "output (generator)");
+    else if (cfg->axis == MT_AXIS_INPUT)
+        snprintf(axis, sizeof axis, "input (rotor)");
+    else
+        snprintf(axis, sizeof axis, "%s output", p.gb->stages[cfg->axis].name);
+    mt_campbell_out co = {p.gb, p.md, p.ext, &set, &a, cfg, axis, o.fidelity};
+    if (o.out) {
+        if (mkdir_p(o.out)) {
+            fprintf(stderr, "meshtune: %s: cannot create directory: %s\n", o.out, strerror(errno));
+            rc = 2;
+            goto done;
+        }
+        if ((rc = write_atomic(o.out, "campbell.csv", camp_csv, &co)) ||
+            (rc = write_atomic(o.out, "crossings.csv", camp_cross, &co)) ||
+            (rc = write_atomic(o.out, "assessment.md", camp_md, &co)))
+            goto done;
+        if (mt_plot_campbell(o.out, &co, &e) != MT_OK)
+            fprintf(stderr, "meshtune: warning: %s\n", e.message);
+        if (!o.quiet) {
+            char nm[128];
+            if (a.margin_exc >= 0) {
+                mt_target_name(&co, a.margin_tgt, nm, sizeof nm);
+                printf("%s: rated margin %.2f %% (%.3f half-power bands): %s at %.2f Hz against %s at %.2f Hz%s\n",
+                       p.gb->name, 100 * a.margin, a.sep_bands[a.margin_exc], set.exc[a.margin_exc].name,
+                       set.exc[a.margin_exc].f_rated, nm, set.tgt[a.margin_tgt].f,
+                       a.resonant ? "; RESONANT at rated speed" : "");
+            }
+            printf("exposure %.4f, dwell-weighted crossings %.4f, %d crossings%s%s\n", a.exposure, a.dwell, a.n_cross,
+                   a.uncovered ? "; uncovered: " : "", a.uncovered ? a.uncovered_what : "");
+            printf("written: %s/{campbell.csv, crossings.csv, assessment.md, campbell.gp, campbell.svg, campbell.png}\n",
+                   o.out);
+        }
+    } else if (!o.quiet && (mt_write_assessment_md(stdout, &co) != MT_OK || fflush(stdout) != 0)) {
+        fprintf(stderr, "meshtune: cannot write to standard output\n");
+        rc = 1;
+    }
+done:
+    mt_assessment_free(&a);
+    mt_excitation_set_free(&set);
+    pipeline_free(&p);
     return rc;
 }
 
@@ -341,6 +438,8 @@ int main(int argc, char **argv)
         return cmd_rate(argc - 2, argv + 2);
     if (!strcmp(argv[1], "modes"))
         return cmd_modes(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "campbell"))
+        return cmd_campbell(argc - 2, argv + 2);
     fprintf(stderr, "meshtune: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return 2;

@@ -30,6 +30,11 @@ typedef struct { double *sun_planet_N_per_m, *planet_ring_N_per_m, *pinion_wheel
 typedef struct { double *radial_N_per_m, *torsional_N_m_per_rad; } raw_ring_support;
 typedef struct { double *modal_ratio, *mesh_ratio; } raw_damping;
 typedef struct {
+    char *axis;
+    double *speed_min_rpm, *speed_max_rpm, *weight_threshold, *required_margin, *zeta_floor;
+    int *points, *harmonics;
+} raw_campbell;
+typedef struct {
     char *name;
     int type;
     int *planets;
@@ -74,8 +79,8 @@ typedef struct { double stiffness_N_m_per_rad; } raw_spring;
 typedef struct { char *file, *label; double *window_min_hz, *window_max_hz; } raw_ext;
 typedef struct {
     double *ratio_tolerance, *helix_min_deg, *helix_max_deg, *min_tip_thickness, *min_contact_ratio,
-        *min_overlap_ratio, *sliding_tolerance, *required_margin;
-    int *teeth_min, *teeth_max, *harmonics, *hunting_tooth;
+        *min_overlap_ratio, *sliding_tolerance;
+    int *teeth_min, *teeth_max, *hunting_tooth;
     double *module_series_mm;
     unsigned module_series_mm_count;
 } raw_search;
@@ -93,6 +98,7 @@ typedef struct {
     raw_ext *external_modes;
     unsigned external_modes_count;
     raw_damping *damping;
+    raw_campbell *campbell;
     raw_search *search;
 } raw_config;
 
@@ -142,6 +148,12 @@ static const cyaml_schema_field_t ring_support_f[] = {
     OFLT("torsional_N_m_per_rad", raw_ring_support, torsional_N_m_per_rad), CYAML_FIELD_END};
 static const cyaml_schema_field_t damping_f[] = {
     OFLT("modal_ratio", raw_damping, modal_ratio), OFLT("mesh_ratio", raw_damping, mesh_ratio), CYAML_FIELD_END};
+static const cyaml_schema_field_t campbell_f[] = {
+    CYAML_FIELD_STRING_PTR("axis", CYAML_FLAG_POINTER | OPT, raw_campbell, axis, 1, MT_NAME_LEN - 1),
+    OFLT("speed_min_rpm", raw_campbell, speed_min_rpm), OFLT("speed_max_rpm", raw_campbell, speed_max_rpm),
+    OINT("points", raw_campbell, points), OINT("harmonics", raw_campbell, harmonics),
+    OFLT("weight_threshold", raw_campbell, weight_threshold), OFLT("required_margin", raw_campbell, required_margin),
+    OFLT("zeta_floor", raw_campbell, zeta_floor), CYAML_FIELD_END};
 static const cyaml_strval_t stage_types[] = {{"parallel", MT_STAGE_PARALLEL}, {"planetary", MT_STAGE_PLANETARY}};
 static const cyaml_schema_field_t stage_f[] = {
     CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_stage, name, 1, MT_NAME_LEN - 1),
@@ -233,9 +245,7 @@ static const cyaml_schema_field_t search_f[] = {
     OFLT("min_contact_ratio", raw_search, min_contact_ratio),
     OFLT("min_overlap_ratio", raw_search, min_overlap_ratio),
     OFLT("sliding_tolerance", raw_search, sliding_tolerance),
-    OFLT("required_margin", raw_search, required_margin),
     OINT("teeth_min", raw_search, teeth_min), OINT("teeth_max", raw_search, teeth_max),
-    OINT("harmonics", raw_search, harmonics),
     CYAML_FIELD_ENUM_PTR("hunting_tooth", CYAML_FLAG_STRICT | OPT, raw_search, hunting_tooth, hunting, 3),
     CYAML_FIELD_SEQUENCE("module_series_mm", CYAML_FLAG_POINTER | OPT, raw_search, module_series_mm,
                          &float_v, 1, MT_MAX_MODULES),
@@ -256,6 +266,7 @@ static const cyaml_schema_field_t top_f[] = {
     CYAML_FIELD_SEQUENCE("external_modes", CYAML_FLAG_POINTER | OPT, raw_config, external_modes, &ext_v, 1,
                          MT_MAX_EXT_SOURCES),
     CYAML_FIELD_MAPPING_PTR("damping", OPT, raw_config, damping, damping_f),
+    CYAML_FIELD_MAPPING_PTR("campbell", OPT, raw_config, campbell, campbell_f),
     CYAML_FIELD_MAPPING_PTR("search", OPT, raw_config, search, search_f),
     CYAML_FIELD_END};
 static const cyaml_schema_value_t top_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_config, top_f)};
@@ -699,6 +710,50 @@ static mt_status convert(ctx *c, const raw_config *r, mt_gearbox *gb)
                 gb->modal_damping = 0.0;
         }
     }
+    {
+        mt_campbell_cfg *k = &gb->campbell;
+        const raw_campbell *rc = r->campbell;
+        k->axis = MT_AXIS_OUTPUT;
+        k->speed_min = k->speed_max = NAN; /* the operating range on the axis shaft */
+        k->points = 201;
+        k->harmonics = 3;
+        k->threshold = 0.02;
+        k->required_margin = 0.05;
+        k->zeta_floor = 0.005;
+        if (rc) {
+            if (rc->axis) {
+                if (!strcmp(rc->axis, "output") || !strcmp(rc->axis, "generator"))
+                    k->axis = MT_AXIS_OUTPUT;
+                else if (!strcmp(rc->axis, "input") || !strcmp(rc->axis, "rotor"))
+                    k->axis = MT_AXIS_INPUT;
+                else {
+                    int f = -1;
+                    char list[MT_MSG_LEN / 2] = "output, input";
+                    size_t u = strlen(list);
+                    for (int i = 0; i < gb->n_stages; i++) {
+                        if (!strcmp(rc->axis, gb->stages[i].name))
+                            f = i;
+                        int q = snprintf(list + u, sizeof list - u, ", %s", gb->stages[i].name);
+                        if (q > 0 && (size_t)q < sizeof list - u)
+                            u += (size_t)q;
+                    }
+                    if (f < 0)
+                        return bad(c, "campbell.axis", list, "'%s' is not a shaft (a stage name means its output shaft)",
+                                   rc->axis);
+                    k->axis = f;
+                }
+            }
+            if (rc->speed_min_rpm) { CHK(rng(c, "campbell.speed_min_rpm", *rc->speed_min_rpm, 0, 0, 1e5, 0, "rpm")); k->speed_min = *rc->speed_min_rpm; }
+            if (rc->speed_max_rpm) { CHK(rng(c, "campbell.speed_max_rpm", *rc->speed_max_rpm, 0, 1, 1e5, 0, "rpm")); k->speed_max = *rc->speed_max_rpm; }
+            if (isfinite(k->speed_min) && isfinite(k->speed_max) && !(k->speed_min < k->speed_max))
+                return bad(c, "campbell.speed_max_rpm", "above speed_min_rpm", "the sweep range is empty");
+            if (rc->points) { CHK(rng(c, "campbell.points", *rc->points, 2, 0, 512, 0, "")); k->points = *rc->points; }
+            if (rc->harmonics) { CHK(rng(c, "campbell.harmonics", *rc->harmonics, 1, 0, 10, 0, "")); k->harmonics = *rc->harmonics; }
+            if (rc->weight_threshold) { CHK(rng(c, "campbell.weight_threshold", *rc->weight_threshold, 0, 0, 1, 1, "")); k->threshold = *rc->weight_threshold; }
+            if (rc->required_margin) { CHK(rng(c, "campbell.required_margin", *rc->required_margin, 0, 0, 0.5, 0, "(relative)")); k->required_margin = *rc->required_margin; }
+            if (rc->zeta_floor) { CHK(rng(c, "campbell.zeta_floor", *rc->zeta_floor, 0, 1, 0.2, 0, "")); k->zeta_floor = *rc->zeta_floor; }
+        }
+    }
     mt_search_defaults(&gb->search);
     if (r->search) {
         const raw_search *s = r->search;
@@ -712,10 +767,8 @@ static mt_status convert(ctx *c, const raw_config *r, mt_gearbox *gb)
         if (s->min_contact_ratio) { CHK(rng(c, "search.min_contact_ratio", *s->min_contact_ratio, 1, 0, 3, 0, "")); d->min_contact_ratio = *s->min_contact_ratio; }
         if (s->min_overlap_ratio) { CHK(rng(c, "search.min_overlap_ratio", *s->min_overlap_ratio, 0, 0, 5, 0, "")); d->min_overlap_ratio = *s->min_overlap_ratio; }
         if (s->sliding_tolerance) { CHK(rng(c, "search.sliding_tolerance", *s->sliding_tolerance, 0, 0, 10, 0, "")); d->sliding_tolerance = *s->sliding_tolerance; }
-        if (s->required_margin) { CHK(rng(c, "search.required_margin", *s->required_margin, 0, 0, 0.5, 0, "(relative)")); d->required_margin = *s->required_margin; }
         if (s->teeth_min) { CHK(rng(c, "search.teeth_min", *s->teeth_min, 5, 0, 1000, 0, "teeth")); d->teeth_min = *s->teeth_min; }
         if (s->teeth_max) { CHK(rng(c, "search.teeth_max", *s->teeth_max, d->teeth_min, 0, 1000, 0, "teeth (from teeth_min)")); d->teeth_max = *s->teeth_max; }
-        if (s->harmonics) { CHK(rng(c, "search.harmonics", *s->harmonics, 1, 0, 10, 0, "")); d->harmonics = *s->harmonics; }
         if (s->hunting_tooth) d->hunting = (mt_hunting_rule)*s->hunting_tooth;
         if (s->module_series_mm) {
             d->n_modules = (int)s->module_series_mm_count;

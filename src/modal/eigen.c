@@ -50,6 +50,7 @@ void mt_modes_destroy(mt_modes *md)
     free(md->rigid);
     free(md->family);
     free(md->family_stage);
+    free(md->stage_family);
     free(md->multiplicity);
     free(md);
 }
@@ -182,6 +183,8 @@ out:
 
 static void classify(const mt_model *m, mt_modes *md, int i, const double *ph, double ke)
 {
+    for (int sg = 0; sg < MT_MAX_STAGES; sg++)
+        md->stage_family[(size_t)i * MT_MAX_STAGES + sg] = md->rigid[i] ? MT_FAM_RIGID : MT_FAM_NONE;
     if (md->rigid[i]) {
         md->family[i] = MT_FAM_RIGID;
         md->family_stage[i] = -1;
@@ -212,19 +215,24 @@ static void classify(const mt_model *m, mt_modes *md, int i, const double *ph, d
             }
         }
         double E = R + T + P;
-        if (!planetary || E <= best || E < 0.05 * ke)
+        if (!planetary || !(E > 0.0))
+            continue;
+        const double tol = 1e-8;
+        int fam;
+        if (R + T < tol * E)
+            fam = MT_FAM_PLANET;
+        else if (T < tol * (R + T))
+            fam = MT_FAM_ROTATIONAL;
+        else if (R < tol * (R + T))
+            fam = MT_FAM_TRANSLATIONAL;
+        else
+            fam = MT_FAM_MIXED;
+        md->stage_family[(size_t)i * MT_MAX_STAGES + sg] = fam;
+        if (E <= best || E < 0.05 * ke)
             continue; /* a stage with under 5 % of the kinetic energy does not name the mode */
         best = E;
         md->family_stage[i] = sg;
-        const double tol = 1e-8;
-        if (R + T < tol * E)
-            md->family[i] = MT_FAM_PLANET;
-        else if (T < tol * (R + T))
-            md->family[i] = MT_FAM_ROTATIONAL;
-        else if (R < tol * (R + T))
-            md->family[i] = MT_FAM_TRANSLATIONAL;
-        else
-            md->family[i] = MT_FAM_MIXED;
+        md->family[i] = fam;
     }
 }
 
@@ -261,6 +269,7 @@ mt_status mt_modes_solve(const mt_model *m, const mt_damping *d, mt_modes **out,
     md->rigid = calloc((size_t)n, sizeof(int));
     md->family = calloc((size_t)n, sizeof(int));
     md->family_stage = calloc((size_t)n, sizeof(int));
+    md->stage_family = calloc((size_t)n * MT_MAX_STAGES, sizeof(int));
     md->multiplicity = calloc((size_t)n, sizeof(int));
     double *K = malloc(nn * sizeof *K), *Kc = malloc(nn * sizeof *Kc), *B = calloc(nn, sizeof *B);
     double *Cs = NULL;
@@ -270,7 +279,7 @@ mt_status mt_modes_solve(const mt_model *m, const mt_damping *d, mt_modes **out,
     if (damped_springs)
         Cs = malloc(nn * sizeof *Cs);
     if (!md->omega2 || !md->f || !md->zeta || !md->fd || !md->sigma || !md->phi || !md->spring_share ||
-        !md->group_share || !md->body_ke || !md->rigid || !md->family || !md->family_stage ||
+        !md->group_share || !md->body_ke || !md->rigid || !md->family || !md->family_stage || !md->stage_family ||
         !md->multiplicity || !K || !Kc || !B || (damped_springs && !Cs)) {
         st = mt_error_set(err, MT_ENOMEM, "out of memory");
         goto fail;

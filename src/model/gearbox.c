@@ -41,8 +41,6 @@ void mt_search_defaults(mt_search_cfg *s)
     for (int i = 0; i < s->n_modules; i++)
         s->modules[i] = din780[i] * 1e-3;
     s->hunting = MT_HUNT_WARN;
-    s->required_margin = 0.05;
-    s->harmonics = 3;
 }
 
 double mt_default_K_gamma(int planets)

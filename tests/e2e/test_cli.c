@@ -320,6 +320,77 @@ static void modes_out_and_errors(void **st)
     done(&r);
 }
 
+static double margin_of(const char *out)
+{
+    const char *p = strstr(out, "rated margin ");
+    double v = -1;
+    if (p)
+        sscanf(p + 13, "%lf", &v);
+    return v;
+}
+
+/* The paper's diagnosis: 31/127 resonant at rated next to 931.85 and 940.05 Hz;
+ * 22/90 with a larger margin between 651.7 and 670.8 Hz. */
+static void campbell_diagnosis(void **st)
+{
+    (void)st;
+    char d1[300], d2[300], f[400];
+    snprintf(d1, sizeof d1, "%s/camp1", tmpdir);
+    snprintf(d2, sizeof d2, "%s/camp2", tmpdir);
+    const char *a[] = {"campbell", "configs/wt1700.yaml", "--out", d1, NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    double m1 = margin_of(r.out);
+    assert_non_null(strstr(r.out, "hss pinion/wheel 1x at 935.17 Hz against paper-fig8 193/194 at 931.85 Hz"));
+    assert_non_null(strstr(r.out, "RESONANT at rated speed"));
+    const char *files[] = {"campbell.csv", "crossings.csv", "assessment.md", "campbell.svg", "campbell.png"};
+    for (int i = 0; i < 5; i++) {
+        struct stat sb;
+        snprintf(f, sizeof f, "%s/%s", d1, files[i]);
+        if (stat(f, &sb) != 0 || sb.st_size < 100)
+            fail_msg("%s missing or empty", f);
+    }
+    snprintf(f, sizeof f, "%s/assessment.md", d1);
+    char *md = slurp(f);
+    const char *row = strstr(md, "| hss pinion/wheel 1x |");
+    assert_non_null(row);
+    assert_non_null(strstr(row, "931.85 Hz | paper-fig8 195/196, 940.05 Hz"));
+    assert_non_null(strstr(row, "RESONANT"));
+    /* planetary fundamentals lie below the paper's window: not covered */
+    assert_non_null(strstr(md, "**Uncovered**"));
+    free(md);
+    done(&r);
+    const char *b[] = {"campbell", "configs/wt1700-redesign.yaml", "--out", d2, NULL};
+    r = run(b);
+    assert_int_equal(r.status, 0);
+    double m2 = margin_of(r.out);
+    assert_true(m1 > 0 && m2 > m1);
+    assert_near(m1, 0.36, 0.005);
+    assert_near(m2, 1.07, 0.005);
+    snprintf(f, sizeof f, "%s/assessment.md", d2);
+    md = slurp(f);
+    row = strstr(md, "| hss pinion/wheel 1x |");
+    assert_non_null(row);
+    assert_non_null(strstr(row, "paper-fig10 171/172, 651.69 Hz | paper-fig10 173/174, 670.83 Hz"));
+    free(md);
+    /* the PNG is a PNG, the SVG an SVG */
+    snprintf(f, sizeof f, "%s/campbell.png", d2);
+    char *png = slurp(f);
+    assert_int_equal(memcmp(png, "\x89PNG", 4), 0);
+    free(png);
+    snprintf(f, sizeof f, "%s/campbell.svg", d2);
+    char *svg = slurp(f);
+    assert_non_null(strstr(svg, "<svg"));
+    free(svg);
+    done(&r);
+    const char *c[] = {"campbell", "configs/wt1700.yaml", NULL}; /* no --out: the assessment on stdout */
+    r = run(c);
+    assert_int_equal(r.status, 0);
+    assert_int_equal(strncmp(r.out, "# Resonance assessment: wt1700", 30), 0);
+    done(&r);
+}
+
 static int setup(void **st)
 {
     (void)st;
@@ -341,7 +412,7 @@ int main(void)
         cmocka_unit_test(rate_wt1700_text), cmocka_unit_test(rate_redesign_a_w), cmocka_unit_test(rate_json),
         cmocka_unit_test(out_dir),          cmocka_unit_test(bad_configs_exit_2), cmocka_unit_test(usage_errors),
         cmocka_unit_test(modes_text),       cmocka_unit_test(modes_planar_csv_json),
-        cmocka_unit_test(modes_out_and_errors),
+        cmocka_unit_test(modes_out_and_errors), cmocka_unit_test(campbell_diagnosis),
     };
     return cmocka_run_group_tests_name("cli", tests, setup, teardown);
 }

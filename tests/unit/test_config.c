@@ -113,6 +113,7 @@ static const bad_case cases[] = {
     {"yaml_syntax", "", 87, "YAML syntax error", ""},
     {"stages_not_list", "stages", 47, "expected a list", "a list"},
     {"empty", "", 1, "the file is empty", ""},
+    {"campbell_axis", "campbell.axis", 101, "'intermediate' is not a shaft", "planetary1, planetary2, hss"},
 };
 
 static void bad_inputs(void **st)

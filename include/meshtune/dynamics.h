@@ -1,0 +1,114 @@
+/* meshtune dynamics layer: excitation orders, the Campbell sweep, crossings and the
+ * resonance metrics of a design (DESIGN.md, "Definitions the whole code shares"). */
+#ifndef MESHTUNE_DYNAMICS_H
+#define MESHTUNE_DYNAMICS_H
+
+#include "meshtune/modal.h"
+
+#define MT_MAX_EXC 96
+#define MT_EXC_NAME 80
+
+typedef enum { MT_EXC_MESH = 0, MT_EXC_SHAFT, MT_EXC_PLANET_PASS, MT_EXC_BLADE_PASS } mt_exc_kind;
+
+typedef struct {
+    char name[MT_EXC_NAME];
+    mt_exc_kind kind;
+    double order;       /* f = order * n_axis / 60 */
+    double f_rated;     /* Hz at rated speed */
+    int group;          /* mesh group of the model (mesh excitations), else -1 */
+    int harmonic;       /* 1..H for meshes, 1 or 2 for shafts */
+    int stage;          /* stage of a mesh or planet pass, else -1 */
+    int phase_k;        /* planetary mesh harmonic: mod(l z_s, N); -1 for others */
+    int planets;
+    int nbody;          /* bodies whose kinetic energy weights the modes (non-mesh) */
+    int body[4];
+} mt_excitation;
+
+/* A mode an excitation can meet: one of the model's elastic modes or an external one. */
+typedef struct {
+    double f, zeta;
+    int origin;         /* -1 model, else index of the external list */
+    int index;          /* mode index in the model's modes or in its list */
+} mt_target;
+
+typedef struct {
+    double speed[2 * 512 + 64];    /* axis rpm */
+    double share[2 * 512 + 64];    /* time share, sums to 1 over operating time */
+    int n;
+} mt_profile;
+
+typedef struct {
+    int n_exc;
+    mt_excitation exc[MT_MAX_EXC];
+    int n_tgt;
+    mt_target *tgt;
+    double *w;                     /* [e * n_tgt + t]: weight, 0 where phasing rules the mode out */
+    double axis_ratio;             /* n_axis / n_output */
+    double rated_axis, op_min_axis, op_max_axis; /* rpm of the axis shaft */
+    int n_ext;
+    double ext_lo[MT_MAX_EXT_SOURCES], ext_hi[MT_MAX_EXT_SOURCES];
+    char ext_label[MT_MAX_EXT_SOURCES][MT_NAME_LEN];
+    int n_hunting;                 /* hunting-tooth frequencies of the meshes, listed */
+    char hunting_name[MT_MAX_MESHES][MT_EXC_NAME];
+    double hunting_f[MT_MAX_MESHES];
+} mt_excitation_set;
+
+/* Mode families a planetary mesh harmonic excites (Parker & Lin phasing):
+ * k = mod(l z_s, N): 0 rotational, 1 or N - 1 translational, else planet modes. */
+mt_family mt_phasing_family(int harmonic, int z_sun, int planets);
+
+mt_status mt_excitations_build(const mt_gearbox *gb, const mt_gearbox_rating *r, const mt_model *m,
+                               const mt_modes *md, const mt_ext_list *ext, int n_ext, const mt_campbell_cfg *cfg,
+                               mt_excitation_set *set, mt_error *err);
+void mt_excitation_set_free(mt_excitation_set *s);
+
+/* Dynamic amplification A(r, zeta) = 1 / sqrt((1 - r^2)^2 + (2 zeta r)^2). */
+double mt_amplification(double r, double zeta);
+
+/* Operating profile on the axis shaft: the config's histogram, or Weibull wind
+ * through the speed schedule (cut-in -> min speed, linear to rated at rated wind, held
+ * to cut-out), normalized over operating time. to_axis = n_axis / n_reference (the
+ * shaft the config's speeds refer to). */
+mt_status mt_profile_build(const mt_gearbox *gb, double to_axis, mt_profile *p, mt_error *err);
+
+typedef struct {
+    double speed, f;               /* axis rpm, Hz */
+    int exc, tgt;
+    double weight;
+    int in_range;                  /* inside the operating speed range */
+} mt_crossing;
+
+typedef enum { MT_VERDICT_CLEAR = 0, MT_VERDICT_CLOSE, MT_VERDICT_RESONANT, MT_VERDICT_NOT_COVERED,
+               MT_VERDICT_NO_MODE } mt_verdict;
+const char *mt_verdict_name(mt_verdict v);
+
+typedef struct {
+    /* per excitation at rated speed */
+    int below[MT_MAX_EXC], above[MT_MAX_EXC];  /* nearest weighted targets below / above, -1 none */
+    int nearest[MT_MAX_EXC];
+    double sep[MT_MAX_EXC];                    /* |f_e - f_t| / f_t to the nearest */
+    double sep_bands[MT_MAX_EXC];              /* |f_e - f_t| / (2 zeta f_t) */
+    double amp[MT_MAX_EXC];                    /* max w A over the weighted targets */
+    int covered[MT_MAX_EXC];                   /* bit j: inside external list j's window */
+    mt_verdict verdict[MT_MAX_EXC];
+    /* the design */
+    double margin, margin_bands;               /* smallest relative separation, and in bands */
+    int margin_exc, margin_tgt, bands_exc, bands_tgt;
+    double amp_max;
+    int amp_exc, amp_tgt;
+    double exposure, dwell;
+    int uncovered;                             /* a mesh fundamental lies outside every external window */
+    char uncovered_what[256];
+    int resonant;                              /* some excitation inside a half-power band at rated */
+    int n_cross;
+    mt_crossing *cross;
+} mt_assessment;
+
+/* Crossings over the sweep, per-excitation separations and verdicts at rated,
+ * rated margin, amplification, exposure over the profile and dwell-weighted
+ * crossings. focus_stage >= 0 restricts the coverage test to that stage's meshes. */
+mt_status mt_assess(const mt_excitation_set *s, const mt_campbell_cfg *cfg, const mt_profile *p, int focus_stage,
+                    mt_assessment *a, mt_error *err);
+void mt_assessment_free(mt_assessment *a);
+
+#endif

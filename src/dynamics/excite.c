@@ -1,0 +1,220 @@
+/* Excitations of the drivetrain and the weight of each mode for each of them.
+ *
+ * Frequencies (DESIGN.md): a parallel mesh f = z_1 n_1 / 60, a planetary mesh
+ * f = z_r |n_c - n_r| / 60 = z_s |n_s - n_c| / 60, each at harmonics 1..H; every shaft
+ * at 1x and 2x its speed; the planet pass N n_c / 60 of each planetary stage; the
+ * rotor's blade pass 3P. All are orders of the axis shaft: f = order n_axis / 60.
+ * Hunting-tooth frequency of a pair: f_mesh gcd(z_1, z_2) / (z_1 z_2), listed only.
+ * Planetary phasing (Parker & Lin 2004, "Mesh phasing relationships in planetary and
+ * epicyclic gears", J. Mech. Des. 126): with N equally spaced planets the l-th mesh
+ * harmonic excites, through k = mod(l z_s, N), rotational modes only for k = 0,
+ * translational modes for k = 1 or N - 1, planet modes otherwise.
+ * Weights: a mesh excitation weights a model mode by that mesh's strain-energy share
+ * (Velex), a shaft, planet-pass or blade-pass excitation by the kinetic-energy share of
+ * the bodies it acts on; external modes carry their file weight (default 1).
+ */
+#include "meshtune/dynamics.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+mt_family mt_phasing_family(int harmonic, int z_sun, int planets)
+{
+    int k = (harmonic * z_sun) % planets;
+    if (k == 0)
+        return MT_FAM_ROTATIONAL;
+    if (k == 1 || k == planets - 1)
+        return MT_FAM_TRANSLATIONAL;
+    return MT_FAM_PLANET;
+}
+
+void mt_excitation_set_free(mt_excitation_set *s)
+{
+    free(s->tgt);
+    free(s->w);
+    s->tgt = NULL;
+    s->w = NULL;
+}
+
+static int find_body(const mt_model *m, mt_body_role role, int stage)
+{
+    for (int b = 0; b < m->nbody; b++)
+        if (m->bodies[b].role == role && m->bodies[b].stage == stage)
+            return b;
+    return -1;
+}
+
+static mt_excitation *add(mt_excitation_set *s, mt_error *err)
+{
+    if (s->n_exc >= MT_MAX_EXC) {
+        mt_error_set(err, MT_EINVAL, "more than %d excitations; lower campbell.harmonics", MT_MAX_EXC);
+        return NULL;
+    }
+    mt_excitation *e = &s->exc[s->n_exc++];
+    memset(e, 0, sizeof *e);
+    e->group = -1;
+    e->stage = -1;
+    e->phase_k = -1;
+    return e;
+}
+
+mt_status mt_excitations_build(const mt_gearbox *gb, const mt_gearbox_rating *r, const mt_model *m,
+                               const mt_modes *md, const mt_ext_list *ext, int n_ext, const mt_campbell_cfg *cfg,
+                               mt_excitation_set *s, mt_error *err)
+{
+    memset(s, 0, sizeof *s);
+    double n_axis;
+    if (cfg->axis == MT_AXIS_OUTPUT)
+        n_axis = r->generator_speed;
+    else if (cfg->axis == MT_AXIS_INPUT)
+        n_axis = r->rotor_speed;
+    else if (cfg->axis >= 0 && cfg->axis < gb->n_stages)
+        n_axis = r->n_out[cfg->axis];
+    else
+        return mt_error_set(err, MT_EINVAL, "no shaft %d for the Campbell axis", cfg->axis);
+    s->axis_ratio = n_axis / r->generator_speed;
+    s->rated_axis = n_axis;
+    double ref = gb->op.reference == MT_REF_OUTPUT ? r->generator_speed : r->rotor_speed;
+    s->op_min_axis = gb->op.min_speed * n_axis / ref;
+    s->op_max_axis = gb->op.max_speed * n_axis / ref;
+    const double to_order = 60.0 / n_axis;
+    mt_excitation *e;
+
+    for (int g = 0; g < m->ngroup; g++) {
+        const mt_mesh_group *G = &m->groups[g];
+        const mt_stage *st = &gb->stages[G->stage];
+        const mt_mesh *mesh = NULL;
+        for (int k = 0; k < r->n_meshes; k++)
+            if (r->mesh[k].stage == G->stage && r->mesh[k].role == G->role)
+                mesh = &r->mesh[k];
+        if (!mesh)
+            return mt_error_set(err, MT_EINVAL, "mesh group %s has no rated mesh", G->name);
+        for (int h = 1; h <= cfg->harmonics; h++) {
+            if (!(e = add(s, err)))
+                return MT_EINVAL;
+            snprintf(e->name, sizeof e->name, "%.64s %dx", G->name, h);
+            e->kind = MT_EXC_MESH;
+            e->harmonic = h;
+            e->group = g;
+            e->stage = G->stage;
+            e->f_rated = h * mesh->mesh_frequency;
+            e->order = e->f_rated * to_order;
+            if (st->kind == MT_STAGE_PLANETARY) {
+                e->planets = st->planets;
+                e->phase_k = (h * st->gear[MT_SUN].teeth) % st->planets;
+            }
+        }
+        if (s->n_hunting < MT_MAX_MESHES) {
+            int z1 = abs(mesh->spec.g[0].z), z2 = abs(mesh->spec.g[1].z);
+            snprintf(s->hunting_name[s->n_hunting], MT_EXC_NAME, "%.64s", G->name);
+            s->hunting_f[s->n_hunting] = mesh->mesh_frequency * mesh->geom.gcd / ((double)z1 * z2);
+            s->n_hunting++;
+        }
+    }
+    /* shafts: the rotor shaft, each stage's output shaft */
+    for (int i = -1; i < gb->n_stages; i++) {
+        double n = i < 0 ? r->rotor_speed : r->n_out[i];
+        int b0, b1;
+        char nm[MT_NAME_LEN + 16];
+        if (i < 0) {
+            b0 = find_body(m, MT_BODY_ROTOR, -1);
+            b1 = gb->stages[0].kind == MT_STAGE_PLANETARY ? find_body(m, MT_BODY_CARRIER, 0) : find_body(m, MT_BODY_WHEEL, 0);
+            snprintf(nm, sizeof nm, "main shaft");
+        } else {
+            b0 = find_body(m, gb->stages[i].kind == MT_STAGE_PLANETARY ? MT_BODY_SUN : MT_BODY_PINION, i);
+            if (i + 1 < gb->n_stages)
+                b1 = gb->stages[i + 1].kind == MT_STAGE_PLANETARY ? find_body(m, MT_BODY_CARRIER, i + 1)
+                                                                 : find_body(m, MT_BODY_WHEEL, i + 1);
+            else
+                b1 = find_body(m, MT_BODY_GENERATOR, -1);
+            snprintf(nm, sizeof nm, "%.40s output shaft", gb->stages[i].name);
+        }
+        for (int h = 1; h <= 2; h++) {
+            if (!(e = add(s, err)))
+                return MT_EINVAL;
+            snprintf(e->name, sizeof e->name, "%.64s %dx", nm, h);
+            e->kind = MT_EXC_SHAFT;
+            e->harmonic = h;
+            e->f_rated = h * n / 60.0;
+            e->order = e->f_rated * to_order;
+            if (b0 >= 0)
+                e->body[e->nbody++] = b0;
+            if (b1 >= 0)
+                e->body[e->nbody++] = b1;
+        }
+    }
+    for (int i = 0; i < gb->n_stages; i++)
+        if (gb->stages[i].kind == MT_STAGE_PLANETARY) {
+            if (!(e = add(s, err)))
+                return MT_EINVAL;
+            snprintf(e->name, sizeof e->name, "%.40s planet pass", gb->stages[i].name);
+            e->kind = MT_EXC_PLANET_PASS;
+            e->stage = i;
+            e->planets = gb->stages[i].planets;
+            e->f_rated = e->planets * r->n_in[i] / 60.0;
+            e->order = e->f_rated * to_order;
+            int c = find_body(m, MT_BODY_CARRIER, i);
+            if (c >= 0)
+                e->body[e->nbody++] = c;
+        }
+    if (!(e = add(s, err)))
+        return MT_EINVAL;
+    snprintf(e->name, sizeof e->name, "rotor 3P");
+    e->kind = MT_EXC_BLADE_PASS;
+    e->f_rated = 3.0 * r->rotor_speed / 60.0;
+    e->order = e->f_rated * to_order;
+    int rb = find_body(m, MT_BODY_ROTOR, -1);
+    if (rb >= 0)
+        e->body[e->nbody++] = rb;
+
+    /* targets */
+    int nt = 0;
+    for (int i = 0; i < md->n; i++)
+        nt += !md->rigid[i];
+    for (int j = 0; j < n_ext; j++)
+        nt += ext[j].n;
+    s->n_ext = n_ext;
+    for (int j = 0; j < n_ext && j < MT_MAX_EXT_SOURCES; j++) {
+        s->ext_lo[j] = ext[j].lo;
+        s->ext_hi[j] = ext[j].hi;
+        snprintf(s->ext_label[j], MT_NAME_LEN, "%s", ext[j].label);
+    }
+    s->tgt = calloc((size_t)(nt ? nt : 1), sizeof *s->tgt);
+    s->w = calloc((size_t)(nt ? nt : 1) * s->n_exc, sizeof *s->w);
+    if (!s->tgt || !s->w) {
+        mt_excitation_set_free(s);
+        return mt_error_set(err, MT_ENOMEM, "out of memory");
+    }
+    int t = 0;
+    for (int i = 0; i < md->n; i++)
+        if (!md->rigid[i])
+            s->tgt[t++] = (mt_target){md->f[i], md->zeta[i], -1, i};
+    for (int j = 0; j < n_ext; j++)
+        for (int i = 0; i < ext[j].n; i++)
+            s->tgt[t++] = (mt_target){ext[j].modes[i].f, ext[j].modes[i].zeta, j, i};
+    s->n_tgt = nt;
+    for (int k = 0; k < s->n_exc; k++) {
+        const mt_excitation *x = &s->exc[k];
+        for (int q = 0; q < nt; q++) {
+            const mt_target *T = &s->tgt[q];
+            double w = 0;
+            if (T->origin >= 0)
+                w = ext[T->origin].modes[T->index].weight;
+            else if (x->kind == MT_EXC_MESH) {
+                w = md->group_share[(size_t)T->index * md->ngroup + x->group];
+                if (x->phase_k >= 0) {
+                    mt_family need = mt_phasing_family(x->harmonic, gb->stages[x->stage].gear[MT_SUN].teeth, x->planets);
+                    int fam = md->stage_family[(size_t)T->index * MT_MAX_STAGES + x->stage];
+                    if (fam != (int)need && fam != MT_FAM_MIXED && fam != MT_FAM_NONE)
+                        w = 0;
+                }
+            } else
+                for (int b = 0; b < x->nbody; b++)
+                    w += md->body_ke[(size_t)T->index * md->nbody + x->body[b]];
+            s->w[(size_t)k * nt + q] = w;
+        }
+    }
+    return MT_OK;
+}
