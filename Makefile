@@ -84,10 +84,12 @@ valgrind: deps
 run: deps
 	@$(MAKE) --no-print-directory $(BUILD)/meshtune
 	@mkdir -p results/wt1700
-	$(BUILD)/meshtune rate configs/wt1700.yaml --out results/wt1700 --quiet
-	$(BUILD)/meshtune rate configs/wt1700-redesign.yaml --out results/wt1700-redesign --quiet
-	@sed -n '1,15p' results/wt1700/rate.txt
-	@echo "rating sheets: results/wt1700/rate.txt (and .json), results/wt1700-redesign/rate.txt (and .json)"
+	@for c in wt1700 wt1700-redesign; do \
+	    $(BUILD)/meshtune rate configs/$$c.yaml --out results/$$c --quiet && \
+	    $(BUILD)/meshtune modes configs/$$c.yaml --out results/$$c --quiet && \
+	    $(BUILD)/meshtune campbell configs/$$c.yaml --out results/$$c || exit 1; \
+	done
+	@echo "results/<case>/: rate.txt (rating sheets), modes.txt (mode table), assessment.md and campbell.png (resonance)"
 
 bench: deps
 	@$(MAKE) --no-print-directory $(BUILD)/bench_rate $(BUILD)/bench_modal
