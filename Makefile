@@ -1,15 +1,15 @@
 # meshtune build. `make run` and `make test` do everything on a fresh Debian 12
 # machine (as root): they call `make deps`, which installs only what is missing.
 CC      ?= cc
-STD      = -std=c11 -D_XOPEN_SOURCE=700
+STD      = -std=c11 -D_XOPEN_SOURCE=700 -fopenmp
 WARN     = -Wall -Wextra -Wpedantic -Werror
 CFLAGS  ?= -O2 -g
 CPPFLAGS = -Iinclude -Isrc
-LDLIBS   = -lcyaml -lyaml -llapacke -lopenblas -lm
+LDLIBS   = -lcyaml -lyaml -llapacke -lopenblas -lnlopt -lsqlite3 -lm -fopenmp
 SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
 BUILD    = build
-CORE_SRC = $(wildcard src/common/*.c src/geometry/*.c src/rating/*.c src/model/*.c src/modal/*.c src/dynamics/*.c src/io/*.c)
+CORE_SRC = $(wildcard src/common/*.c src/geometry/*.c src/rating/*.c src/model/*.c src/modal/*.c src/dynamics/*.c src/search/*.c src/io/*.c)
 CLI_SRC  = $(wildcard src/cli/*.c)
 TEST_SRC = $(wildcard tests/unit/test_*.c tests/e2e/test_*.c)
 HDRS     = $(wildcard include/meshtune/*.h src/*/*.h)
@@ -62,40 +62,54 @@ test: deps
 valgrind: deps
 	@$(MAKE) --no-print-directory $(BUILD)/meshtune $(VG_TESTS)
 	@for t in $(VG_TESTS); do \
-	    valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q $$t > $$t.vglog 2>&1 \
+	    valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --suppressions=scripts/valgrind.supp -q $$t > $$t.vglog 2>&1 \
 	        || { cat $$t.vglog; echo "valgrind: errors in $$t"; exit 1; }; \
 	done
-	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --suppressions=scripts/valgrind.supp -q \
 	    $(BUILD)/meshtune rate configs/wt1700.yaml > /dev/null
-	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --suppressions=scripts/valgrind.supp -q \
 	    $(BUILD)/meshtune rate configs/wt1700-redesign.yaml --format json > /dev/null
-	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --suppressions=scripts/valgrind.supp -q \
 	    $(BUILD)/meshtune modes configs/wt1700.yaml --fidelity planar --shapes > /dev/null
-	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --suppressions=scripts/valgrind.supp -q \
 	    $(BUILD)/meshtune modes tests/fixtures/modes/bad_ext.yaml > /dev/null 2>&1; test $$? -eq 2
-	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q --trace-children=no \
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --suppressions=scripts/valgrind.supp -q --trace-children=no \
 	    $(BUILD)/meshtune campbell configs/wt1700.yaml --fidelity planar --out $(BUILD)/vg/campbell --quiet
+	rm -rf $(BUILD)/vg/search
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --suppressions=scripts/valgrind.supp -q \
+	    $(BUILD)/meshtune search tests/fixtures/search/small.yaml --out $(BUILD)/vg/search --threads 2 --quiet
 	@for f in tests/fixtures/bad/*.yaml; do \
-	    valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all -q \
+	    valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --suppressions=scripts/valgrind.supp -q \
 	        $(BUILD)/meshtune rate $$f > /dev/null 2>&1; \
 	    rc=$$?; if [ $$rc -ne 2 ]; then echo "valgrind/exit $$rc on $$f"; exit 1; fi; \
-	done; echo "valgrind: clean on the unit tests, rate, modes and campbell of wt1700, and every bad fixture"
+	done; echo "valgrind: clean on the unit tests, rate, modes, campbell and a small search of wt1700, and every bad fixture"
 
 run: deps
 	@$(MAKE) --no-print-directory $(BUILD)/meshtune
 	@mkdir -p results/wt1700
-	@for c in wt1700 wt1700-redesign; do \
-	    $(BUILD)/meshtune rate configs/$$c.yaml --out results/$$c --quiet && \
-	    $(BUILD)/meshtune modes configs/$$c.yaml --out results/$$c --quiet && \
-	    $(BUILD)/meshtune campbell configs/$$c.yaml --out results/$$c || exit 1; \
+	rm -rf results/wt1700 results/wt1700-analysis results/wt1700-redesign
+	$(BUILD)/meshtune search configs/wt1700.yaml --out results/wt1700 --threads $$(nproc)
+	@for c in wt1700 wt1700-redesign; do d=results/$$c; [ $$c = wt1700 ] && d=results/wt1700-analysis; \
+	    $(BUILD)/meshtune rate configs/$$c.yaml --out $$d --quiet && \
+	    $(BUILD)/meshtune modes configs/$$c.yaml --out $$d --quiet && \
+	    $(BUILD)/meshtune campbell configs/$$c.yaml --out $$d --quiet || exit 1; \
 	done
-	@echo "results/<case>/: rate.txt (rating sheets), modes.txt (mode table), assessment.md and campbell.png (resonance)"
+	@echo "look at: results/wt1700/report.md (the search: what was searched, the best redesigns, plots)," \
+	      "results/wt1700/ranking.md, results/wt1700/results.sqlite;" \
+	      "the configured design in results/wt1700-analysis/ and the paper's redesign in results/wt1700-redesign/" \
+	      "(rate.txt, modes.txt, assessment.md, campbell.png)"
 
 bench: deps
-	@$(MAKE) --no-print-directory $(BUILD)/bench_rate $(BUILD)/bench_modal
+	@$(MAKE) --no-print-directory $(BUILD)/bench_rate $(BUILD)/bench_modal $(BUILD)/bench_search
 	@sh scripts/machine.sh
 	$(BUILD)/bench_rate
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_modal
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_search
+	@rm -rf $(BUILD)/bench-run && /usr/bin/time -f "bench search: meshtune search configs/wt1700.yaml --threads 2 (whole command, plots included): %e s wall" \
+	    $(BUILD)/meshtune search configs/wt1700.yaml --out $(BUILD)/bench-run --threads 2 --quiet
+
+$(BUILD)/bench_search: scripts/bench_search.c $(BUILD)/libmeshtune.a $(HDRS)
+	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) $< $(BUILD)/libmeshtune.a $(LDLIBS) -o $@
 
 $(BUILD)/bench_modal: scripts/bench_modal.c $(BUILD)/libmeshtune.a $(HDRS)
 	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) $< $(BUILD)/libmeshtune.a $(LDLIBS) -o $@

@@ -95,3 +95,12 @@ damping: {modal_ratio: 0.02}     # ASSUMED for the model's own modes (the paper'
 
 external_modes:                  # the paper's flexible multi-body eigenvalues (Fig. 8)
   - {file: paper-modes-original.csv, label: paper-fig8}
+
+search:                          # redesign search of the HSS stage (meshtune search, make run)
+  stages: [hss]
+  ratio_tolerance: 0.01
+  helix_min_deg: 5
+  helix_max_deg: 30
+  references:                    # evaluated as published, beside the searched space
+    - {name: paper, stage: hss, pinion_teeth: 22, wheel_teeth: 90, module_mm: 9,
+       helix_deg: 25, pinion_shift: 0.3361, wheel_shift: 0.1062}   # Table 6

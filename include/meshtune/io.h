@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "meshtune/dynamics.h"
+#include "meshtune/search.h"
 #include "meshtune/modal.h"
 #include "meshtune/model.h"
 
@@ -51,5 +52,39 @@ void mt_target_name(const mt_campbell_out *c, int t, char *buf, size_t len);
  * DIR/campbell.png. MT_EIO with a message saying how to get gnuplot when it is not
  * installed (the data files are written either way). */
 mt_status mt_plot_campbell(const char *dir, const mt_campbell_out *c, mt_error *err);
+
+/* The results store of a search (SQLite): one row per candidate, and the settings
+ * it was made with. */
+typedef struct mt_store mt_store;
+mt_status mt_store_open(const char *path, int create, mt_store **out, mt_error *err);
+void mt_store_close(mt_store *s);
+/* Stored value of a setting, or NULL. */
+const char *mt_store_setting(mt_store *s, const char *key, char *buf, size_t len);
+mt_status mt_store_set(mt_store *s, const char *key, const char *value, mt_error *err);
+/* Writes the candidates in one transaction (a killed run loses at most this batch). */
+mt_status mt_store_put(mt_store *s, const mt_candidate *c, int n, mt_error *err);
+/* All stored candidates, in key order; *out is malloc'd. */
+mt_status mt_store_load(mt_store *s, mt_candidate **out, int *n, mt_error *err);
+
+/* Search outputs from the ranked candidates (sorted, best first). */
+typedef struct {
+    const mt_gearbox *gb;
+    const mt_candidate *c;   /* ranked */
+    int n;
+    const char *config;
+    const char *fidelity;
+    int threads;
+    double seconds;          /* wall time of the evaluations of this run */
+    int n_plots;
+    char plot_dir[4][64];    /* sub-directories with Campbell plots */
+    char plot_what[4][128];
+} mt_search_out;
+
+mt_status mt_write_ranking_csv(FILE *fp, const mt_search_out *o);
+mt_status mt_write_ranking_md(FILE *fp, const mt_search_out *o);
+mt_status mt_write_search_report(FILE *fp, const mt_search_out *o);
+
+/* 64-bit FNV-1a of a file's bytes, as 16 hex digits (identifies a config). */
+mt_status mt_file_hash(const char *path, char out[17], mt_error *err);
 
 #endif

@@ -90,6 +90,19 @@ typedef struct {
     int n_modules;
     double modules[MT_MAX_MODULES]; /* m */
     mt_hunting_rule hunting;
+    int n_stage_names;              /* stages to search (names); 0 = every parallel stage */
+    char stage_names[MT_MAX_STAGES][MT_NAME_LEN];
+    double shift_min, shift_max;    /* bounds of each profile shift */
+    int top;                        /* rows of ranking.md */
+    int covered_first;              /* rank uncovered designs after covered ones */
+    int maxeval;                    /* NLopt evaluations per start */
+    int n_refs;                     /* designs to evaluate as given (e.g. a published redesign) */
+    struct {
+        char name[MT_NAME_LEN];
+        int stage;
+        int z1, z2;
+        double m_n, beta, x1, x2;   /* m, rad */
+    } refs[8];
 } mt_search_cfg;
 
 typedef enum { MT_AXIS_OUTPUT = -1, MT_AXIS_INPUT = -2 } mt_axis_kind; /* >= 0: a stage's output shaft */

@@ -6,6 +6,7 @@
 #include "meshtune/io.h"
 
 #include <cyaml/cyaml.h>
+#include <stdbool.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -78,11 +79,22 @@ typedef struct { double inertia_kg_m2; } raw_inertia;
 typedef struct { double stiffness_N_m_per_rad; } raw_spring;
 typedef struct { char *file, *label; double *window_min_hz, *window_max_hz; } raw_ext;
 typedef struct {
+    char *name, *stage;
+    int pinion_teeth, wheel_teeth;
+    double module_mm, helix_deg, pinion_shift, wheel_shift;
+} raw_ref;
+typedef struct { char *name; } raw_name;
+typedef struct {
     double *ratio_tolerance, *helix_min_deg, *helix_max_deg, *min_tip_thickness, *min_contact_ratio,
-        *min_overlap_ratio, *sliding_tolerance;
-    int *teeth_min, *teeth_max, *hunting_tooth;
+        *min_overlap_ratio, *sliding_tolerance, *shift_min, *shift_max;
+    int *teeth_min, *teeth_max, *hunting_tooth, *top, *maxeval;
+    bool *covered_first;
     double *module_series_mm;
     unsigned module_series_mm_count;
+    char **stages;
+    unsigned stages_count;
+    raw_ref *references;
+    unsigned references_count;
 } raw_search;
 typedef struct {
     char *name, *description;
@@ -238,6 +250,15 @@ static const cyaml_schema_value_t ext_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAUL
 static const cyaml_schema_value_t float_v = {CYAML_VALUE_FLOAT(CYAML_FLAG_DEFAULT, double)};
 static const cyaml_strval_t hunting[] = {{"warn", MT_HUNT_WARN}, {"penalize", MT_HUNT_PENALIZE},
                                          {"require", MT_HUNT_REQUIRE}};
+static const cyaml_schema_field_t ref_f[] = {
+    CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_ref, name, 1, MT_NAME_LEN - 1),
+    CYAML_FIELD_STRING_PTR("stage", CYAML_FLAG_POINTER, raw_ref, stage, 1, MT_NAME_LEN - 1),
+    CYAML_FIELD_INT("pinion_teeth", CYAML_FLAG_DEFAULT, raw_ref, pinion_teeth),
+    CYAML_FIELD_INT("wheel_teeth", CYAML_FLAG_DEFAULT, raw_ref, wheel_teeth),
+    FLT("module_mm", raw_ref, module_mm), FLT("helix_deg", raw_ref, helix_deg),
+    FLT("pinion_shift", raw_ref, pinion_shift), FLT("wheel_shift", raw_ref, wheel_shift), CYAML_FIELD_END};
+static const cyaml_schema_value_t ref_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_ref, ref_f)};
+static const cyaml_schema_value_t name_v = {CYAML_VALUE_STRING(CYAML_FLAG_POINTER, char, 1, MT_NAME_LEN - 1)};
 static const cyaml_schema_field_t search_f[] = {
     OFLT("ratio_tolerance", raw_search, ratio_tolerance),
     OFLT("helix_min_deg", raw_search, helix_min_deg), OFLT("helix_max_deg", raw_search, helix_max_deg),
@@ -249,6 +270,11 @@ static const cyaml_schema_field_t search_f[] = {
     CYAML_FIELD_ENUM_PTR("hunting_tooth", CYAML_FLAG_STRICT | OPT, raw_search, hunting_tooth, hunting, 3),
     CYAML_FIELD_SEQUENCE("module_series_mm", CYAML_FLAG_POINTER | OPT, raw_search, module_series_mm,
                          &float_v, 1, MT_MAX_MODULES),
+    OFLT("shift_min", raw_search, shift_min), OFLT("shift_max", raw_search, shift_max),
+    OINT("top", raw_search, top), OINT("maxeval", raw_search, maxeval),
+    CYAML_FIELD_BOOL_PTR("covered_first", OPT, raw_search, covered_first),
+    CYAML_FIELD_SEQUENCE("stages", CYAML_FLAG_POINTER | OPT, raw_search, stages, &name_v, 1, MT_MAX_STAGES),
+    CYAML_FIELD_SEQUENCE("references", CYAML_FLAG_POINTER | OPT, raw_search, references, &ref_v, 1, 8),
     CYAML_FIELD_END};
 static const cyaml_schema_field_t top_f[] = {
     CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_config, name, 1, MT_NAME_LEN - 1),
@@ -770,6 +796,47 @@ static mt_status convert(ctx *c, const raw_config *r, mt_gearbox *gb)
         if (s->teeth_min) { CHK(rng(c, "search.teeth_min", *s->teeth_min, 5, 0, 1000, 0, "teeth")); d->teeth_min = *s->teeth_min; }
         if (s->teeth_max) { CHK(rng(c, "search.teeth_max", *s->teeth_max, d->teeth_min, 0, 1000, 0, "teeth (from teeth_min)")); d->teeth_max = *s->teeth_max; }
         if (s->hunting_tooth) d->hunting = (mt_hunting_rule)*s->hunting_tooth;
+        if (s->shift_min) { CHK(rng(c, "search.shift_min", *s->shift_min, -2, 0, 3, 0, "")); d->shift_min = *s->shift_min; }
+        if (s->shift_max) { CHK(rng(c, "search.shift_max", *s->shift_max, d->shift_min, 1, 3, 0, "(above shift_min)")); d->shift_max = *s->shift_max; }
+        if (s->top) { CHK(rng(c, "search.top", *s->top, 1, 0, 1000, 0, "")); d->top = *s->top; }
+        if (s->maxeval) { CHK(rng(c, "search.maxeval", *s->maxeval, 10, 0, 100000, 0, "")); d->maxeval = *s->maxeval; }
+        if (s->covered_first) d->covered_first = *s->covered_first;
+        for (unsigned k = 0; k < s->stages_count; k++) {
+            int f = -1;
+            for (int i = 0; i < gb->n_stages; i++)
+                if (!strcmp(gb->stages[i].name, s->stages[k]))
+                    f = i;
+            if (f < 0 || gb->stages[f].kind != MT_STAGE_PARALLEL)
+                return bad(c, P("search.stages[%u]", k), "the name of a parallel stage",
+                           "'%s' is not a parallel stage of this gearbox (the search redesigns parallel stages)",
+                           s->stages[k]);
+            snprintf(d->stage_names[d->n_stage_names++], MT_NAME_LEN, "%s", s->stages[k]);
+        }
+        for (unsigned k = 0; k < s->references_count; k++) {
+            const raw_ref *rf = &s->references[k];
+            int f = -1;
+            for (int i = 0; i < gb->n_stages; i++)
+                if (!strcmp(gb->stages[i].name, rf->stage))
+                    f = i;
+            if (f < 0 || gb->stages[f].kind != MT_STAGE_PARALLEL)
+                return bad(c, P("search.references[%u].stage", k), "the name of a parallel stage",
+                           "'%s' is not a parallel stage", rf->stage);
+            CHK(rng(c, P("search.references[%u].pinion_teeth", k), rf->pinion_teeth, 5, 0, 1000, 0, ""));
+            CHK(rng(c, P("search.references[%u].wheel_teeth", k), rf->wheel_teeth, rf->pinion_teeth, 0, 5000, 0, "(from pinion_teeth)"));
+            CHK(rng(c, P("search.references[%u].module_mm", k), rf->module_mm, 0.3, 0, 100, 0, "mm"));
+            CHK(rng(c, P("search.references[%u].helix_deg", k), rf->helix_deg, 0, 0, 45, 1, "deg"));
+            CHK(rng(c, P("search.references[%u].pinion_shift", k), rf->pinion_shift, -1.5, 0, 2.5, 0, ""));
+            CHK(rng(c, P("search.references[%u].wheel_shift", k), rf->wheel_shift, -1.5, 0, 2.5, 0, ""));
+            snprintf(d->refs[k].name, MT_NAME_LEN, "%s", rf->name);
+            d->refs[k].stage = f;
+            d->refs[k].z1 = rf->pinion_teeth;
+            d->refs[k].z2 = rf->wheel_teeth;
+            d->refs[k].m_n = rf->module_mm * 1e-3;
+            d->refs[k].beta = rf->helix_deg * M_PI / 180;
+            d->refs[k].x1 = rf->pinion_shift;
+            d->refs[k].x2 = rf->wheel_shift;
+            d->n_refs++;
+        }
         if (s->module_series_mm) {
             d->n_modules = (int)s->module_series_mm_count;
             for (int k = 0; k < d->n_modules; k++) {

@@ -41,6 +41,11 @@ void mt_search_defaults(mt_search_cfg *s)
     for (int i = 0; i < s->n_modules; i++)
         s->modules[i] = din780[i] * 1e-3;
     s->hunting = MT_HUNT_WARN;
+    s->shift_min = -0.5;
+    s->shift_max = 1.2;
+    s->top = 20;
+    s->covered_first = 1;
+    s->maxeval = 250;
 }
 
 double mt_default_K_gamma(int planets)

@@ -3,6 +3,9 @@
 #include "testutil.h"
 
 #include <dirent.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <time.h>
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
@@ -391,6 +394,195 @@ static void campbell_diagnosis(void **st)
     done(&r);
 }
 
+/* All candidate rows of a results store as one text, in key order. */
+static char *store_dump(const char *dir)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/results.sqlite", dir);
+    sqlite3 *db;
+    if (sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL) != SQLITE_OK)
+        return NULL;
+    sqlite3_stmt *q;
+    size_t cap = 1 << 20, len = 0;
+    char *out = malloc(cap);
+    out[0] = '\0';
+    if (sqlite3_prepare_v2(db, "SELECT * FROM candidates ORDER BY key", -1, &q, NULL) == SQLITE_OK) {
+        while (sqlite3_step(q) == SQLITE_ROW) {
+            for (int i = 0; i < sqlite3_column_count(q); i++) {
+                const unsigned char *t = sqlite3_column_text(q, i);
+                size_t need = len + (t ? strlen((const char *)t) : 4) + 4;
+                if (need >= cap) {
+                    cap = 2 * need;
+                    out = realloc(out, cap);
+                }
+                len += (size_t)snprintf(out + len, cap - len, "%s|", t ? (const char *)t : "NULL");
+            }
+            out[len++] = '\n';
+            out[len] = '\0';
+        }
+        sqlite3_finalize(q);
+    }
+    sqlite3_close(db);
+    return out;
+}
+
+/* Starts a search, sends SIG after DELAY seconds (0: none), returns the exit status. */
+static int search_signal(const char *dir, int sig, double delay)
+{
+    const char *bin = getenv("MESHTUNE_BIN");
+    if (!bin)
+        bin = "build/meshtune";
+    pid_t pid = fork();
+    if (pid == 0) {
+        int fd = open("/dev/null", O_WRONLY);
+        dup2(fd, 1);
+        dup2(fd, 2);
+        execl(bin, bin, "search", "configs/wt1700.yaml", "--out", dir, "--batch", "8", "--quiet", (char *)NULL);
+        _exit(127);
+    }
+    if (delay > 0) {
+        struct timespec ts = {(time_t)delay, (long)((delay - (time_t)delay) * 1e9)};
+        nanosleep(&ts, NULL);
+        kill(pid, sig);
+    }
+    int st = 0;
+    waitpid(pid, &st, 0);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+static char ref_dir[300];
+
+/* The paper's case: 22/90 m_n 9 feasible at 560.00 mm, the paper's exact redesign
+ * evaluated, the original resonant, a feasible candidate with 3 % margin or more. */
+static void search_paper_case(void **st)
+{
+    (void)st;
+    snprintf(ref_dir, sizeof ref_dir, "%s/search-ref", tmpdir);
+    const char *a[] = {"search", "configs/wt1700.yaml", "--out", ref_dir, "--threads", "2", NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "hss:original: rank"));
+    done(&r);
+    char f[400];
+    snprintf(f, sizeof f, "%s/ranking.csv", ref_dir);
+    char *csv = slurp(f);
+    const char *row = strstr(csv, ",hss:22/90/m9,space,1,");
+    assert_non_null(row);
+    int rank = 0;
+    const char *ls = row;
+    while (ls > csv && ls[-1] != '\n')
+        ls--;
+    assert_int_equal(sscanf(ls, "%d,", &rank), 1);
+    /* columns: ... beta_deg,x1,x2,a_w_mm: the 12th field */
+    const char *p = ls;
+    for (int k = 0; k < 11; k++)
+        p = strchr(p, ',') + 1;
+    double aw = 0;
+    assert_int_equal(sscanf(p, "%lf", &aw), 1);
+    assert_near(aw, 560.00, 0.005);
+    /* some feasible space candidate with a margin of 3 % or more (field 16: stage_margin_pct) */
+    int found = 0;
+    for (const char *q = strchr(csv, '\n') + 1; q && *q; q = strchr(q, '\n'), q = q ? q + 1 : NULL) {
+        if (!strstr(q, ",space,1,") || strstr(q, ",space,1,") > strchr(q, '\n'))
+            continue;
+        const char *v = q;
+        for (int k = 0; k < 15; k++)
+            v = strchr(v, ',') + 1;
+        double m = 0;
+        if (sscanf(v, "%lf", &m) == 1 && m >= 3.0)
+            found = 1;
+    }
+    assert_true(found);
+    free(csv);
+    snprintf(f, sizeof f, "%s/ranking.md", ref_dir);
+    char *md = slurp(f);
+    char want[64];
+    snprintf(want, sizeof want, "| %d | hss:22/90/m9 |", rank);
+    assert_non_null(strstr(md, want));
+    free(md);
+    snprintf(f, sizeof f, "%s/report.md", ref_dir);
+    char *rep = slurp(f);
+    assert_non_null(strstr(rep, "hss:ref:paper (reference, as published): 22/90, m_n 9 mm, helix 25.00 deg, x 0.3361 / 0.1062"));
+    assert_non_null(strstr(rep, "Its tuple is in the space as hss:22/90/m9"));
+    const char *orig = strstr(rep, "hss:original (configured)");
+    assert_non_null(orig);
+    assert_non_null(strstr(orig, "resonant at rated speed"));
+    assert_non_null(strstr(rep, "Best feasible candidates:\n\n1. **hss:"));
+    assert_non_null(strstr(rep, "campbell-rank1/campbell.png"));
+    free(rep);
+    snprintf(f, sizeof f, "%s/campbell-rank1/campbell.png", ref_dir);
+    struct stat sb;
+    assert_int_equal(stat(f, &sb), 0);
+    /* a second run into the same directory refuses */
+    r = run(a);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "not empty"));
+    done(&r);
+}
+
+/* Stopped after some candidates and resumed: the same store and ranking as one run
+ * (which used 2 threads; these use 1). */
+static void search_resume(void **st)
+{
+    (void)st;
+    char d[300], f[400], g[400];
+    snprintf(d, sizeof d, "%s/search-stop", tmpdir);
+    const char *a[] = {"search", "configs/wt1700.yaml", "--out", d, "--stop-after", "100", "--batch", "16", NULL};
+    run_result r = run(a);
+    assert_int_equal(r.status, 3);
+    assert_non_null(strstr(r.err, "--resume"));
+    done(&r);
+    char *partial = store_dump(d);
+    assert_non_null(partial);
+    assert_true(count_lines(partial) >= 100 && count_lines(partial) < 300);
+    free(partial);
+    const char *b[] = {"search", "configs/wt1700.yaml", "--out", d, "--resume", NULL};
+    r = run(b);
+    assert_int_equal(r.status, 0);
+    done(&r);
+    char *x = store_dump(d), *y = store_dump(ref_dir);
+    assert_true(count_lines(y) > 1000);
+    assert_string_equal(x, y);
+    free(x);
+    free(y);
+    snprintf(f, sizeof f, "%s/ranking.csv", d);
+    snprintf(g, sizeof g, "%s/ranking.csv", ref_dir);
+    char *c1 = slurp(f), *c2 = slurp(g);
+    assert_string_equal(c1, c2);
+    free(c1);
+    free(c2);
+}
+
+/* Killed (SIGKILL) and interrupted (SIGTERM) runs resume to the same store. */
+static void search_killed(void **st)
+{
+    (void)st;
+    const int sigs[2] = {SIGKILL, SIGTERM};
+    for (int k = 0; k < 2; k++) {
+        char d[300];
+        snprintf(d, sizeof d, "%s/search-sig%d", tmpdir, sigs[k]);
+        int rc = search_signal(d, sigs[k], 0.8);
+        if (sigs[k] == SIGTERM)
+            assert_true(rc == 3 || rc == 0); /* a clean stop, or finished first */
+        else {
+            /* the whole search takes seconds: a kill at 0.8 s leaves part of it stored */
+            char *part = store_dump(d), *full = store_dump(ref_dir);
+            assert_non_null(part);
+            assert_true(count_lines(part) < count_lines(full));
+            free(part);
+            free(full);
+        }
+        const char *b[] = {"search", "configs/wt1700.yaml", "--out", d, "--resume", "--quiet", NULL};
+        run_result r = run(b);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        char *x = store_dump(d), *y = store_dump(ref_dir);
+        assert_string_equal(x, y);
+        free(x);
+        free(y);
+    }
+}
+
 static int setup(void **st)
 {
     (void)st;
@@ -413,6 +605,8 @@ int main(void)
         cmocka_unit_test(out_dir),          cmocka_unit_test(bad_configs_exit_2), cmocka_unit_test(usage_errors),
         cmocka_unit_test(modes_text),       cmocka_unit_test(modes_planar_csv_json),
         cmocka_unit_test(modes_out_and_errors), cmocka_unit_test(campbell_diagnosis),
+        cmocka_unit_test(search_paper_case),    cmocka_unit_test(search_resume),
+        cmocka_unit_test(search_killed),
     };
     return cmocka_run_group_tests_name("cli", tests, setup, teardown);
 }

@@ -84,6 +84,26 @@ static void v6_geometry(void **st)
     assert_near(g.eps_beta, 1.421, 0.0005);
     assert_near(g.g[0].z_n, 25.037, 0.001);
     assert_near(g.g[1].z_n, 99.104, 0.001);
+    /* the report's geometry section (DIN 3960 quantities, printed there) */
+    assert_near(g.g[0].d_active_root * 1e3, 330.798, 0.001); /* dNf */
+    assert_near(g.g[1].d_active_root * 1e3, 1348.584, 0.001);
+    assert_near(g.g[0].d_Ff * 1e3, 328.991, 0.001);          /* dFf */
+    assert_near(g.g[1].d_Ff * 1e3, 1341.487, 0.001);
+    assert_near(g.g[0].s_an * 1e3, 8.800, 0.001);            /* san */
+    assert_near(g.g[1].s_an * 1e3, 11.034, 0.0015);
+    assert_near(g.g[0].zeta_root, -0.765, 0.0005);           /* zetaf */
+    assert_near(g.g[1].zeta_root, -0.765, 0.0005);
+    assert_near(g.g[0].zeta_tip, 0.433, 0.0005);             /* zetaa */
+    assert_near(g.g[1].zeta_tip, 0.434, 0.0005);
+    assert_near(g.c_tip[0] * 1e3, 3.500, 0.0005);            /* c */
+    assert_near(g.c_tip[1] * 1e3, 3.500, 0.0005);
+    assert_near(g.g[0].rho_A * 1e3, 41.865, 0.001);          /* T1-A */
+    assert_near(g.g[0].rho_E * 1e3, 103.141, 0.001);         /* T1-E */
+    assert_near(g.g[0].rho_B * 1e3, 61.249, 0.001);          /* T1-B */
+    assert_near(g.g[0].rho_D * 1e3, 83.756, 0.001);          /* T1-D */
+    assert_near(g.g_alpha * 1e3, 61.276, 0.001);             /* ga */
+    assert_near(g.p_bt * 1e3, 41.891, 0.001);                /* pbt */
+    assert_false(g.g[0].interference || g.g[1].interference);
 }
 
 static void v6_root(void **st)

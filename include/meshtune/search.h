@@ -1,0 +1,87 @@
+/* meshtune search layer: the redesign space of the parallel stages, continuous
+ * refinement (NLopt COBYLA) under geometric and strength constraints, evaluation by a
+ * modal solve and the resonance metrics, a total ranking order, and the parallel
+ * run (OpenMP across candidates). No I/O: results leave through a batch callback. */
+#ifndef MESHTUNE_SEARCH_H
+#define MESHTUNE_SEARCH_H
+
+#include <signal.h>
+
+#include "meshtune/dynamics.h"
+
+#define MT_KEY_LEN 64
+
+typedef enum { MT_CAND_SPACE = 0, MT_CAND_ORIGINAL = 1, MT_CAND_REFERENCE = 2 } mt_cand_kind;
+
+typedef struct {
+    char key[MT_KEY_LEN];        /* "hss:22/90/m9", "hss:original", "hss:ref:paper" */
+    mt_cand_kind kind;
+    int stage;
+    int z1, z2;
+    double m_n;                  /* m */
+    double beta_fixed, x1_fixed; /* original and references: as given, not refined */
+    /* results */
+    int evaluated, feasible;
+    char reason[96];             /* why infeasible ("" if feasible) */
+    double beta, x1, x2, a_w, ratio, ratio_err;
+    double S_H[2], S_F[2], safety; /* safety: min(S_H/S_Hmin, S_F/S_Fmin) */
+    double eps_alpha, eps_beta, s_an[2], zeta_root[2];
+    int gcd;
+    double f_mesh;               /* mesh 1x at rated, Hz */
+    double margin, margin_bands; /* design: all excitations */
+    double stage_margin, stage_margin_bands; /* the redesigned mesh's harmonics */
+    char margin_what[160];
+    double amp_max, exposure, dwell;
+    int resonant, uncovered;
+    int nlopt_evals;
+    double t_refine, t_modal, t_eigen; /* seconds in refinement, in the whole analysis, and in
+                                          its eigen solve (benchmarks; not part of the result) */
+} mt_candidate;
+
+typedef struct {
+    const mt_gearbox *gb;
+    const mt_gearbox_rating *rating;  /* of the configured design */
+    const mt_ext_list *ext;
+    int n_ext;
+    mt_fidelity fidelity;
+    mt_damping damping;
+    mt_profile profile;
+    int n_stages;                     /* stages searched */
+    int stages[MT_MAX_STAGES];
+    double u0[MT_MAX_STAGES], a_w0[MT_MAX_STAGES];
+    int mesh_of[MT_MAX_STAGES];       /* index of the stage's mesh in rating */
+} mt_search_ctx;
+
+mt_status mt_search_prepare(const mt_gearbox *gb, const mt_gearbox_rating *rating, const mt_ext_list *ext, int n_ext,
+                            mt_fidelity f, mt_search_ctx *ctx, mt_error *err);
+
+/* The candidates in a fixed order: per searched stage the configured design, the
+ * references, then the integer tuples (module, z1, z2 ascending) whose centre
+ * distance can be held with a shift sum inside the shift bounds somewhere in the
+ * helix range. Returns the count (>= 0) or a negative status; *out is malloc'd. */
+int mt_search_enumerate(const mt_search_ctx *ctx, mt_candidate **out, mt_error *err);
+
+/* Refines and evaluates one candidate; never fails: faults become the reason. */
+void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c);
+
+/* The candidate's whole analysis, for plots: gearbox, rating, model, modes,
+ * excitations and assessment (caller frees with the matching functions). */
+mt_status mt_candidate_analyze(const mt_search_ctx *ctx, const mt_candidate *c, mt_gearbox *gb, mt_gearbox_rating *r,
+                               mt_model **m, mt_modes **md, mt_excitation_set *set, mt_assessment *a, double *t_eigen,
+                               mt_error *err);
+
+/* Total order (DESIGN.md, Ranking): feasible first, covered before uncovered,
+ * hunting-tooth pairs first under the 'penalize' rule, then the stage margin in
+ * half-power bands (larger first), exposure, safety, ratio error, key. */
+int mt_candidate_compare(const mt_candidate *a, const mt_candidate *b, const mt_search_cfg *cfg);
+void mt_candidates_sort(mt_candidate *c, int n, const mt_search_cfg *cfg);
+
+/* Called after each batch, in candidate order; non-zero stops the run. */
+typedef int (*mt_batch_fn)(void *user, mt_candidate *batch, int n, int done, int total);
+
+/* Evaluates the candidates not yet evaluated, batch by batch, threads in parallel;
+ * stops between batches when *stop becomes non-zero (a signal handler's flag). */
+mt_status mt_search_run(const mt_search_ctx *ctx, mt_candidate *c, int n, int threads, int batch,
+                        volatile sig_atomic_t *stop, mt_batch_fn fn, void *user, mt_error *err);
+
+#endif

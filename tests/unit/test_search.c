@@ -1,0 +1,170 @@
+/* The redesign search on the paper's case: the space holds the paper's 22/90 m_n 9
+ * tuple, the refined candidate is feasible at the held centre distance of 560.00 mm
+ * (validation.md V1), every constraint holds at the returned point, the results do
+ * not depend on the thread count, and the ranking is a total order. */
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "meshtune/io.h"
+
+typedef struct {
+    mt_gearbox gb;
+    mt_gearbox_rating r;
+    mt_ext_list ext[MT_MAX_EXT_SOURCES];
+    mt_search_ctx ctx;
+    mt_candidate *c;
+    int n;
+} fixture;
+
+static fixture F;
+
+static int setup(void **st)
+{
+    (void)st;
+    mt_error e;
+    memset(&F, 0, sizeof F);
+    if (mt_config_load("configs/wt1700.yaml", &F.gb, &e) || mt_gearbox_rate(&F.gb, &F.r, &e))
+        return -1;
+    for (int i = 0; i < F.gb.n_ext; i++)
+        if (mt_ext_modes_load("configs/wt1700.yaml", &F.gb.ext[i], &F.ext[i], &e))
+            return -1;
+    if (mt_search_prepare(&F.gb, &F.r, F.ext, F.gb.n_ext, MT_FID_TORSIONAL, &F.ctx, &e))
+        return -1;
+    F.n = mt_search_enumerate(&F.ctx, &F.c, &e);
+    return F.n > 0 ? 0 : -1;
+}
+
+static int teardown(void **st)
+{
+    (void)st;
+    free(F.c);
+    for (int i = 0; i < MT_MAX_EXT_SOURCES; i++)
+        mt_ext_list_free(&F.ext[i]);
+    return 0;
+}
+
+static mt_candidate *find(const char *key)
+{
+    for (int i = 0; i < F.n; i++)
+        if (!strcmp(F.c[i].key, key))
+            return &F.c[i];
+    fail_msg("no candidate %s", key);
+    return NULL;
+}
+
+static void space(void **st)
+{
+    (void)st;
+    assert_string_equal(F.c[0].key, "hss:original");
+    assert_string_equal(F.c[1].key, "hss:ref:paper");
+    mt_candidate *p = find("hss:22/90/m9");
+    assert_int_equal(p->z1, 22);
+    assert_int_equal(p->z2, 90);
+    /* every tuple keeps the ratio within 1 % and is unique */
+    for (int i = 2; i < F.n; i++) {
+        double u = (double)F.c[i].z2 / F.c[i].z1;
+        assert_true(fabs(u - 127.0 / 31.0) <= 0.01 * 127.0 / 31.0 + 1e-12);
+        if (i > 2)
+            assert_true(strcmp(F.c[i - 1].key, F.c[i].key) != 0);
+    }
+}
+
+static void paper_tuple_feasible(void **st)
+{
+    (void)st;
+    mt_candidate c = *find("hss:22/90/m9");
+    mt_candidate_evaluate(&F.ctx, &c);
+    assert_true(c.evaluated);
+    if (!c.feasible)
+        fail_msg("22/90 m9 infeasible: %s", c.reason);
+    assert_near(c.a_w * 1e3, 560.00, 0.005);
+    /* constraints, checked here independently of the refinement */
+    const mt_search_cfg *s = &F.gb.search;
+    assert_true(c.beta >= s->helix_min - 1e-12 && c.beta <= s->helix_max + 1e-12);
+    assert_true(c.s_an[0] >= s->min_tip_thickness - 1e-9 && c.s_an[1] >= s->min_tip_thickness - 1e-9);
+    assert_true(c.eps_alpha >= s->min_contact_ratio - 1e-9 && c.eps_beta >= s->min_overlap_ratio - 1e-9);
+    assert_true(fabs(c.zeta_root[0] - c.zeta_root[1]) <= s->sliding_tolerance + 1e-9);
+    assert_true(fmin(c.S_H[0], c.S_H[1]) >= F.gb.S_Hmin && fmin(c.S_F[0], c.S_F[1]) >= F.gb.S_Fmin);
+    assert_true(c.x1 >= mt_undercut_limit(22, 20 * DEG, c.beta, mt_rack_iso53a()) - 1e-9);
+    /* the held centre distance fixes the shift sum: check it against the geometry layer */
+    double xs;
+    mt_error e;
+    assert_int_equal(mt_shift_sum_for_centre(22, 90, 9e-3, 20 * DEG, c.beta, 0.560, &xs, &e), MT_OK);
+    assert_near(c.x1 + c.x2, xs, 1e-9);
+    assert_near(c.f_mesh, 663.67, 0.005); /* Table 7 */
+    assert_int_equal(c.gcd, 2);
+}
+
+static void paper_reference(void **st)
+{
+    (void)st;
+    mt_candidate c = *find("hss:ref:paper");
+    mt_candidate_evaluate(&F.ctx, &c);
+    assert_near(c.beta / DEG, 25.0, 1e-12);
+    assert_near(c.x1, 0.3361, 1e-12);
+    assert_near(c.x2, 0.1062, 1e-12);
+    assert_near(c.a_w * 1e3, 560.00, 0.005);
+    /* the paper's redesign leaves the 1x mesh 1.07 % from the 670.8 Hz mode of the
+     * original list: |663.667 - 670.818| / 670.818 = 0.01066 */
+    assert_near(c.stage_margin, fabs(1810 * 22 / 60.0 - 670.8180) / 670.8180, 1e-6);
+    mt_candidate o = *find("hss:original");
+    mt_candidate_evaluate(&F.ctx, &o);
+    assert_true(o.resonant);
+    /* |935.167 - 931.847| / 931.847 */
+    assert_near(o.stage_margin, fabs(1810 * 31 / 60.0 - 931.8473) / 931.8473, 1e-6);
+}
+
+static void threads_do_not_matter(void **st)
+{
+    (void)st;
+    int n = 60;
+    mt_candidate *a = malloc((size_t)n * sizeof *a), *b = malloc((size_t)n * sizeof *b);
+    memcpy(a, F.c + F.n / 3, (size_t)n * sizeof *a);
+    memcpy(b, a, (size_t)n * sizeof *b);
+    mt_error e;
+    assert_int_equal(mt_search_run(&F.ctx, a, n, 1, 7, NULL, NULL, NULL, &e), MT_OK);
+    assert_int_equal(mt_search_run(&F.ctx, b, n, 2, 5, NULL, NULL, NULL, &e), MT_OK);
+    for (int i = 0; i < n; i++) {
+        assert_true(a[i].evaluated && b[i].evaluated);
+        assert_int_equal(a[i].feasible, b[i].feasible);
+        assert_string_equal(a[i].reason, b[i].reason);
+        assert_true(a[i].beta == b[i].beta && a[i].x1 == b[i].x1);
+        assert_true(a[i].exposure == b[i].exposure || (isnan(a[i].exposure) && isnan(b[i].exposure)));
+        assert_true(a[i].stage_margin_bands == b[i].stage_margin_bands ||
+                    (isnan(a[i].stage_margin_bands) && isnan(b[i].stage_margin_bands)));
+    }
+    /* a total order: antisymmetric, and sorting twice from two shuffles gives one order */
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            int x = mt_candidate_compare(&a[i], &a[j], &F.gb.search), y = mt_candidate_compare(&a[j], &a[i], &F.gb.search);
+            assert_true((x > 0) == (y < 0) && (x == 0) == (i == j));
+        }
+    for (int i = 0; i < n; i++) { /* reverse b */
+        mt_candidate t = b[i];
+        b[i] = b[n - 1 - i];
+        b[n - 1 - i] = t;
+        if (i >= n / 2 - 1)
+            break;
+    }
+    mt_candidates_sort(a, n, &F.gb.search);
+    mt_candidates_sort(b, n, &F.gb.search);
+    for (int i = 0; i < n; i++)
+        assert_string_equal(a[i].key, b[i].key);
+    for (int i = 1; i < n; i++) { /* feasible ones first */
+        assert_true(a[i - 1].feasible >= a[i].feasible);
+        assert_true(mt_candidate_compare(&a[i - 1], &a[i], &F.gb.search) < 0);
+    }
+    free(a);
+    free(b);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(space), cmocka_unit_test(paper_tuple_feasible), cmocka_unit_test(paper_reference),
+        cmocka_unit_test(threads_do_not_matter),
+    };
+    return cmocka_run_group_tests_name("search", tests, setup, teardown);
+}
