@@ -87,7 +87,8 @@ typedef struct {
     int below[MT_MAX_EXC], above[MT_MAX_EXC];  /* nearest weighted targets below / above, -1 none */
     int nearest[MT_MAX_EXC];
     double sep[MT_MAX_EXC];                    /* |f_e - f_t| / f_t to the nearest */
-    double sep_bands[MT_MAX_EXC];              /* |f_e - f_t| / (2 zeta f_t) */
+    double sep_bands[MT_MAX_EXC];              /* smallest |f_e - f_t| / (2 zeta_t f_t) over the targets */
+    int band_tgt[MT_MAX_EXC];                  /* the target it belongs to (resonance below 0.5) */
     double amp[MT_MAX_EXC];                    /* max w A over the weighted targets */
     int covered[MT_MAX_EXC];                   /* bit j: inside external list j's window */
     mt_verdict verdict[MT_MAX_EXC];

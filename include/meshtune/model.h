@@ -61,6 +61,7 @@ typedef struct {
 
 typedef enum { MT_REF_OUTPUT = 0, MT_REF_INPUT = 1 } mt_speed_ref;
 typedef enum { MT_HUNT_WARN = 0, MT_HUNT_PENALIZE, MT_HUNT_REQUIRE } mt_hunting_rule;
+typedef enum { MT_OBJ_BANDS = 0, MT_OBJ_MARGIN, MT_OBJ_AMPLIFICATION, MT_OBJ_EXPOSURE } mt_objective;
 
 typedef struct {
     double power;               /* W */
@@ -95,6 +96,7 @@ typedef struct {
     double shift_min, shift_max;    /* bounds of each profile shift */
     int top;                        /* rows of ranking.md */
     int covered_first;              /* rank uncovered designs after covered ones */
+    mt_objective objective;         /* ranking key after feasibility and coverage */
     int maxeval;                    /* NLopt evaluations per start */
     int n_refs;                     /* designs to evaluate as given (e.g. a published redesign) */
     struct {

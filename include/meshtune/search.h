@@ -30,6 +30,7 @@ typedef struct {
     double f_mesh;               /* mesh 1x at rated, Hz */
     double margin, margin_bands; /* design: all excitations */
     double stage_margin, stage_margin_bands; /* the redesigned mesh's harmonics */
+    double stage_amp;            /* their largest weighted amplification at rated */
     char margin_what[160];
     double amp_max, exposure, dwell;
     int resonant, uncovered;
@@ -71,8 +72,9 @@ mt_status mt_candidate_analyze(const mt_search_ctx *ctx, const mt_candidate *c, 
                                mt_error *err);
 
 /* Total order (DESIGN.md, Ranking): feasible first, covered before uncovered,
- * hunting-tooth pairs first under the 'penalize' rule, then the stage margin in
- * half-power bands (larger first), exposure, safety, ratio error, key. */
+ * hunting-tooth pairs first under the 'penalize' rule, then the objective (default:
+ * the stage margin in half-power bands, larger first; or the relative margin, the
+ * weighted amplification or the exposure), exposure, safety, ratio error, key. */
 int mt_candidate_compare(const mt_candidate *a, const mt_candidate *b, const mt_search_cfg *cfg);
 void mt_candidates_sort(mt_candidate *c, int n, const mt_search_cfg *cfg);
 

@@ -401,10 +401,12 @@ static int cmd_campbell(int argc, char **argv)
             char nm[128];
             if (a.margin_exc >= 0) {
                 mt_target_name(&co, a.margin_tgt, nm, sizeof nm);
-                printf("%s: rated margin %.2f %% (%.3f half-power bands): %s at %.2f Hz against %s at %.2f Hz%s\n",
-                       p.gb->name, 100 * a.margin, a.sep_bands[a.margin_exc], set.exc[a.margin_exc].name,
-                       set.exc[a.margin_exc].f_rated, nm, set.tgt[a.margin_tgt].f,
-                       a.resonant ? "; RESONANT at rated speed" : "");
+                printf("%s: rated margin %.2f %%: %s at %.2f Hz against %s at %.2f Hz%s\n", p.gb->name,
+                       100 * a.margin, set.exc[a.margin_exc].name, set.exc[a.margin_exc].f_rated, nm,
+                       set.tgt[a.margin_tgt].f, a.resonant ? "; RESONANT at rated speed" : "");
+                mt_target_name(&co, a.bands_tgt, nm, sizeof nm);
+                printf("%s: smallest separation in half-power bands %.3f: %s against %s (zeta %.3f)\n", p.gb->name,
+                       a.margin_bands, set.exc[a.bands_exc].name, nm, set.tgt[a.bands_tgt].zeta);
             }
             printf("exposure %.4f, dwell-weighted crossings %.4f, %d crossings%s%s\n", a.exposure, a.dwell, a.n_cross,
                    a.uncovered ? "; uncovered: " : "", a.uncovered ? a.uncovered_what : "");

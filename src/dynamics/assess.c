@@ -9,7 +9,8 @@
  * the threshold. Dwell of a crossing in the operating range: w times the time share of
  * the speeds for which the excitation lies in the mode's half-power band,
  * |n - n_c| <= zeta_i n_c. Verdict of an excitation at rated: resonant inside the
- * half-power band of a weighted mode (|f_e - f_i| < zeta_i f_i), close below the
+ * half-power band of a weighted mode (|f_e - f_i| < zeta_i f_i, i.e. less than 0.5 bands
+ * from it; a heavily damped mode has a wide band), close below the
  * required margin, not covered when it lies outside every external list's window
  * (no data there, never "clear"), clear otherwise.
  * Operating profile: Weibull wind, F(v) = 1 - exp(-(v/c)^k), in steps of 0.05 m/s from
@@ -104,7 +105,7 @@ mt_status mt_assess(const mt_excitation_set *s, const mt_campbell_cfg *cfg, cons
     for (int e = 0; e < s->n_exc; e++) {
         const mt_excitation *x = &s->exc[e];
         const double fe = x->order * s->rated_axis / 60.0;
-        a->below[e] = a->above[e] = a->nearest[e] = -1;
+        a->below[e] = a->above[e] = a->nearest[e] = a->band_tgt[e] = -1;
         a->sep[e] = a->sep_bands[e] = INFINITY;
         a->amp[e] = 0;
         int resonant = 0;
@@ -148,7 +149,10 @@ mt_status mt_assess(const mt_excitation_set *s, const mt_campbell_cfg *cfg, cons
             if (sr < a->sep[e]) {
                 a->sep[e] = sr;
                 a->nearest[e] = t;
+            }
+            if (sb < a->sep_bands[e]) {
                 a->sep_bands[e] = sb;
+                a->band_tgt[e] = t;
             }
             if (fabs(d) < z * T->f)
                 resonant = 1;

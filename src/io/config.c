@@ -87,7 +87,7 @@ typedef struct { char *name; } raw_name;
 typedef struct {
     double *ratio_tolerance, *helix_min_deg, *helix_max_deg, *min_tip_thickness, *min_contact_ratio,
         *min_overlap_ratio, *sliding_tolerance, *shift_min, *shift_max;
-    int *teeth_min, *teeth_max, *hunting_tooth, *top, *maxeval;
+    int *teeth_min, *teeth_max, *hunting_tooth, *top, *maxeval, *objective;
     bool *covered_first;
     double *module_series_mm;
     unsigned module_series_mm_count;
@@ -259,6 +259,8 @@ static const cyaml_schema_field_t ref_f[] = {
     FLT("pinion_shift", raw_ref, pinion_shift), FLT("wheel_shift", raw_ref, wheel_shift), CYAML_FIELD_END};
 static const cyaml_schema_value_t ref_v = {CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_ref, ref_f)};
 static const cyaml_schema_value_t name_v = {CYAML_VALUE_STRING(CYAML_FLAG_POINTER, char, 1, MT_NAME_LEN - 1)};
+static const cyaml_strval_t objectives[] = {{"bands", MT_OBJ_BANDS}, {"margin", MT_OBJ_MARGIN},
+                                            {"amplification", MT_OBJ_AMPLIFICATION}, {"exposure", MT_OBJ_EXPOSURE}};
 static const cyaml_schema_field_t search_f[] = {
     OFLT("ratio_tolerance", raw_search, ratio_tolerance),
     OFLT("helix_min_deg", raw_search, helix_min_deg), OFLT("helix_max_deg", raw_search, helix_max_deg),
@@ -273,6 +275,7 @@ static const cyaml_schema_field_t search_f[] = {
     OFLT("shift_min", raw_search, shift_min), OFLT("shift_max", raw_search, shift_max),
     OINT("top", raw_search, top), OINT("maxeval", raw_search, maxeval),
     CYAML_FIELD_BOOL_PTR("covered_first", OPT, raw_search, covered_first),
+    CYAML_FIELD_ENUM_PTR("objective", CYAML_FLAG_STRICT | OPT, raw_search, objective, objectives, 4),
     CYAML_FIELD_SEQUENCE("stages", CYAML_FLAG_POINTER | OPT, raw_search, stages, &name_v, 1, MT_MAX_STAGES),
     CYAML_FIELD_SEQUENCE("references", CYAML_FLAG_POINTER | OPT, raw_search, references, &ref_v, 1, 8),
     CYAML_FIELD_END};
@@ -801,6 +804,7 @@ static mt_status convert(ctx *c, const raw_config *r, mt_gearbox *gb)
         if (s->top) { CHK(rng(c, "search.top", *s->top, 1, 0, 1000, 0, "")); d->top = *s->top; }
         if (s->maxeval) { CHK(rng(c, "search.maxeval", *s->maxeval, 10, 0, 100000, 0, "")); d->maxeval = *s->maxeval; }
         if (s->covered_first) d->covered_first = *s->covered_first;
+        if (s->objective) d->objective = (mt_objective)*s->objective;
         for (unsigned k = 0; k < s->stages_count; k++) {
             int f = -1;
             for (int i = 0; i < gb->n_stages; i++)

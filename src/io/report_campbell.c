@@ -104,7 +104,7 @@ mt_status mt_write_assessment_md(FILE *fp, const mt_campbell_out *c)
         fprintf(fp, "- **Rated margin: %.2f %%**, excitation %s at %.2f Hz against %s at %.2f Hz",
                 100 * a->margin, s->exc[a->margin_exc].name, s->exc[a->margin_exc].f_rated, nm,
                 s->tgt[a->margin_tgt].f);
-        fprintf(fp, " (%.3f half-power bands).\n", a->sep_bands[a->margin_exc]);
+        fprintf(fp, ".\n");
         mt_target_name(c, a->bands_tgt, nm, sizeof nm);
         fprintf(fp, "- Smallest separation in half-power bands: %.3f (%s against %s).\n", a->margin_bands,
                 s->exc[a->bands_exc].name, nm);
@@ -123,7 +123,7 @@ mt_status mt_write_assessment_md(FILE *fp, const mt_campbell_out *c)
         fprintf(fp, "- **Uncovered**: mesh fundamentals outside every external window: %s.\n", a->uncovered_what);
     fprintf(fp, "\n## Excitations at rated speed\n\n");
     fprintf(fp, "| excitation | f at rated [Hz] | nearest mode below | nearest mode above | separation | "
-                "half-power bands | weighted A | verdict |\n|---|---:|---|---|---:|---:|---:|---|\n");
+                "half-power bands (closest in bands) | weighted A | verdict |\n|---|---:|---|---|---:|---|---:|---|\n");
     for (int e = 0; e < s->n_exc; e++) {
         const mt_excitation *x = &s->exc[e];
         char bl[128] = "-", ab[128] = "-";
@@ -135,9 +135,12 @@ mt_status mt_write_assessment_md(FILE *fp, const mt_campbell_out *c)
             mt_target_name(c, a->above[e], nm2, sizeof nm2);
             snprintf(ab, sizeof ab, "%.80s, %.2f Hz", nm2, s->tgt[a->above[e]].f);
         }
-        if (a->nearest[e] >= 0)
-            fprintf(fp, "| %s | %.2f | %s | %s | %.2f %% | %.3f | %.2f | %s |\n", x->name, x->f_rated, bl, ab,
-                    100 * a->sep[e], a->sep_bands[e], a->amp[e], mt_verdict_name(a->verdict[e]));
+        if (a->nearest[e] >= 0) {
+            mt_target_name(c, a->band_tgt[e], nm, sizeof nm);
+            fprintf(fp, "| %s | %.2f | %s | %s | %.2f %% | %.3f (%.60s, %.2f Hz, zeta %.3f) | %.2f | %s |\n", x->name,
+                    x->f_rated, bl, ab, 100 * a->sep[e], a->sep_bands[e], nm, s->tgt[a->band_tgt[e]].f,
+                    s->tgt[a->band_tgt[e]].zeta, a->amp[e], mt_verdict_name(a->verdict[e]));
+        }
         else
             fprintf(fp, "| %s | %.2f | - | - | - | - | - | %s |\n", x->name, x->f_rated, mt_verdict_name(a->verdict[e]));
     }
@@ -236,7 +239,7 @@ mt_status mt_plot_campbell(const char *dir, const mt_campbell_out *c, mt_error *
     double rated = s->rated_axis, m = c->cfg->required_margin;
     char title[256];
     if (a->margin_exc >= 0)
-        snprintf(title, sizeof title, "%s: Campbell diagram, rated margin %.2f %% (%s vs %.2f Hz)", c->gb->name,
+        snprintf(title, sizeof title, "%s: Campbell diagram, smallest separation at rated %.2f %% (%s vs %.2f Hz)", c->gb->name,
                  100 * a->margin, s->exc[a->margin_exc].name, s->tgt[a->margin_tgt].f);
     else
         snprintf(title, sizeof title, "%s: Campbell diagram", c->gb->name);

@@ -14,17 +14,17 @@ static double pct(double v) { return 100.0 * v; }
 mt_status mt_write_ranking_csv(FILE *fp, const mt_search_out *o)
 {
     fprintf(fp, "rank,key,kind,feasible,reason,z1,z2,m_n_mm,beta_deg,x1,x2,a_w_mm,ratio,ratio_err_pct,f_mesh_hz,"
-                "stage_margin_pct,stage_margin_bands,design_margin_pct,design_margin_bands,exposure,amp_max,safety,"
+                "stage_margin_pct,stage_margin_bands,stage_amp,design_margin_pct,design_margin_bands,exposure,amp_max,safety,"
                 "S_H1,S_H2,S_F1,S_F2,eps_alpha,eps_beta,s_an1_mn,s_an2_mn,zeta_root1,zeta_root2,gcd,resonant,"
                 "uncovered,nearest\n");
     static const char *kinds[] = {"space", "configured", "reference"};
     for (int i = 0; i < o->n; i++) {
         const mt_candidate *c = &o->c[i];
-        fprintf(fp, "%d,%s,%s,%d,\"%s\",%d,%d,%.4g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
+        fprintf(fp, "%d,%s,%s,%d,\"%s\",%d,%d,%.4g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
                     "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,\"%s\"\n",
                 i + 1, c->key, kinds[c->kind], c->feasible, c->reason, c->z1, c->z2, c->m_n * 1e3, c->beta * DEG, c->x1,
                 c->x2, c->a_w * 1e3, c->ratio, pct(c->ratio_err), c->f_mesh, pct(c->stage_margin), c->stage_margin_bands,
-                pct(c->margin), c->margin_bands, c->exposure, c->amp_max, c->safety, c->S_H[0], c->S_H[1], c->S_F[0],
+                c->stage_amp, pct(c->margin), c->margin_bands, c->exposure, c->amp_max, c->safety, c->S_H[0], c->S_H[1], c->S_F[0],
                 c->S_F[1], c->eps_alpha, c->eps_beta, c->s_an[0], c->s_an[1], c->zeta_root[0], c->zeta_root[1], c->gcd,
                 c->resonant, c->uncovered, c->margin_what);
     }
@@ -34,8 +34,8 @@ mt_status mt_write_ranking_csv(FILE *fp, const mt_search_out *o)
 static void header(FILE *fp)
 {
     fprintf(fp, "| rank | design | z1/z2 | m_n [mm] | beta [deg] | x1 / x2 | a_w [mm] | ratio err | f_mesh [Hz] | "
-                "margin | bands | exposure | safety | S_H | S_F | hunting | notes |\n"
-                "|---:|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|\n");
+                "margin | bands | amp | exposure | safety | S_H | S_F | hunting | notes |\n"
+                "|---:|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|\n");
 }
 
 static void row(FILE *fp, const mt_search_out *o, int i)
@@ -46,15 +46,16 @@ static void row(FILE *fp, const mt_search_out *o, int i)
         snprintf(notes, sizeof notes, "infeasible: %.100s", c->reason);
     else if (c->uncovered)
         snprintf(notes, sizeof notes, "not covered by external modes");
-    if (c->resonant) {
-        size_t u = strlen(notes);
-        snprintf(notes + u, sizeof notes - u, "%sresonant (design)", u ? "; " : "");
-    }
-    fprintf(fp, "| %d | %s%s | %d/%d | %g | %.3f | %.4f / %.4f | %.3f | %.2f %% | %.2f | %.2f %% | %.3f | %.2f | %.3f | "
-                "%.2f/%.2f | %.2f/%.2f | %s | %s |\n",
+    size_t u = strlen(notes);
+    if (c->stage_margin_bands < 0.5)
+        snprintf(notes + u, sizeof notes - u, "%smesh inside a half-power band", u ? "; " : "");
+    else if (c->resonant)
+        snprintf(notes + u, sizeof notes - u, "%sanother excitation resonant", u ? "; " : "");
+    fprintf(fp, "| %d | %s%s | %d/%d | %g | %.3f | %.4f / %.4f | %.3f | %.2f %% | %.2f | %.2f %% | %.3f | %.2f | %.2f | "
+                "%.3f | %.2f/%.2f | %.2f/%.2f | %s | %s |\n",
             i + 1, c->key, c->kind == MT_CAND_ORIGINAL ? " (configured)" : c->kind == MT_CAND_REFERENCE ? " (reference)" : "",
             c->z1, c->z2, c->m_n * 1e3, c->beta * DEG, c->x1, c->x2, c->a_w * 1e3, pct(c->ratio_err), c->f_mesh,
-            pct(c->stage_margin), c->stage_margin_bands, c->exposure, c->safety, c->S_H[0], c->S_H[1], c->S_F[0],
+            pct(c->stage_margin), c->stage_margin_bands, c->stage_amp, c->exposure, c->safety, c->S_H[0], c->S_H[1], c->S_F[0],
             c->S_F[1], c->gcd == 1 ? "yes" : "no", notes);
 }
 
@@ -62,9 +63,12 @@ mt_status mt_write_ranking_md(FILE *fp, const mt_search_out *o)
 {
     int top = o->gb->search.top;
     fprintf(fp, "# Ranking: %s\n\n", o->gb->name);
+    static const char *obj[] = {"bands", "margin", "amp", "exposure"};
     fprintf(fp, "Margin: smallest relative separation at rated speed of the redesigned mesh's harmonics from a mode "
-                "that counts; bands: the same in half-power bands (2 zeta f), the ranking key after feasibility and "
-                "coverage. Safety: min(S_H/S_Hmin, S_F/S_Fmin).\n\n");
+                "that counts; bands: the smallest separation from a mode in its half-power bands (2 zeta f; below 0.5 "
+                "the mesh sits inside a band); amp: largest weighted amplification at rated. Ranked by: feasibility, "
+                "coverage, then `%s`. Safety: min(S_H/S_Hmin, S_F/S_Fmin).\n\n",
+            obj[o->gb->search.objective]);
     header(fp);
     for (int i = 0; i < o->n && i < top; i++)
         row(fp, o, i);

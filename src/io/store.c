@@ -35,7 +35,7 @@ static const col cols[] = {
     CR("eps_alpha", eps_alpha), CR("eps_beta", eps_beta), CR("s_an1_mn", s_an[0]), CR("s_an2_mn", s_an[1]),
     CR("zeta_root1", zeta_root[0]), CR("zeta_root2", zeta_root[1]), CI("gcd", gcd), CR("f_mesh_hz", f_mesh),
     CR("margin", margin), CR("margin_bands", margin_bands), CR("stage_margin", stage_margin),
-    CR("stage_margin_bands", stage_margin_bands), CT("margin_what", margin_what), CR("amp_max", amp_max),
+    CR("stage_margin_bands", stage_margin_bands), CR("stage_amp", stage_amp), CT("margin_what", margin_what), CR("amp_max", amp_max),
     CR("exposure", exposure), CR("dwell", dwell), CI("resonant", resonant), CI("uncovered", uncovered),
     CI("nlopt_evals", nlopt_evals)};
 #define NCOLS ((int)(sizeof cols / sizeof cols[0]))

@@ -547,7 +547,7 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
     c->ratio = (double)c->z2 / c->z1;
     c->ratio_err = fabs(c->ratio - ctx->u0[k]) / ctx->u0[k];
     c->margin = c->margin_bands = c->stage_margin = c->stage_margin_bands = NAN;
-    c->exposure = c->amp_max = c->dwell = NAN;
+    c->exposure = c->amp_max = c->dwell = c->stage_amp = NAN;
     if (!why && c->ratio_err > ctx->gb->search.ratio_tolerance + 1e-12)
         why = "ratio outside the tolerance";
     if (!why && ctx->gb->search.hunting == MT_HUNT_REQUIRE && c->gcd != 1)
@@ -580,7 +580,7 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
             c->resonant = a.resonant;
             c->uncovered = a.uncovered;
             /* the redesigned mesh's own harmonics */
-            double sm = INFINITY, sb = INFINITY;
+            double sm = INFINITY, sb = INFINITY, amp = 0;
             int be = -1, bt = -1;
             for (int x = 0; x < set.n_exc; x++) {
                 if (set.exc[x].kind != MT_EXC_MESH || set.exc[x].stage != c->stage || a.nearest[x] < 0)
@@ -591,9 +591,11 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
                     bt = a.nearest[x];
                 }
                 sb = fmin(sb, a.sep_bands[x]);
+                amp = fmax(amp, a.amp[x]);
             }
             c->stage_margin = sm;
             c->stage_margin_bands = sb;
+            c->stage_amp = amp;
             if (be >= 0) {
                 const mt_target *T = &set.tgt[bt];
                 if (T->origin >= 0)
@@ -642,7 +644,13 @@ int mt_candidate_compare(const mt_candidate *a, const mt_candidate *b, const mt_
         return a->uncovered ? 1 : -1;
     if (cfg->hunting == MT_HUNT_PENALIZE && (a->gcd == 1) != (b->gcd == 1))
         return a->gcd == 1 ? -1 : 1;
-    if ((d = cmp_num(a->stage_margin_bands, b->stage_margin_bands, 1)))
+    switch (cfg->objective) {
+    case MT_OBJ_MARGIN: d = cmp_num(a->stage_margin, b->stage_margin, 1); break;
+    case MT_OBJ_AMPLIFICATION: d = cmp_num(a->stage_amp, b->stage_amp, 0); break;
+    case MT_OBJ_EXPOSURE: d = 0; break; /* exposure is the next key anyway */
+    default: d = cmp_num(a->stage_margin_bands, b->stage_margin_bands, 1); break;
+    }
+    if (d)
         return d;
     if ((d = cmp_num(a->exposure, b->exposure, 0)))
         return d;
