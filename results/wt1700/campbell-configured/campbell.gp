@@ -1,7 +1,7 @@
 # gnuplot script written by meshtune campbell; data in campbell.dat, campbell.csv
 set terminal svg size 1400,860 dynamic font 'Sans,12'
 set output 'campbell.svg'
-set title "hss:original: Campbell diagram, rated margin 0.36 % (hss pinion/wheel 1x vs 931.85 Hz)" noenhanced
+set title "hss:original: Campbell diagram, smallest separation at rated 0.36 % (hss pinion/wheel 1x vs 931.85 Hz)" noenhanced
 set xlabel "output (generator) speed [rpm]" noenhanced
 set ylabel "frequency [Hz]"
 set xrange [1030.000:2040.000]
