@@ -105,8 +105,10 @@ bench: deps
 	$(BUILD)/bench_rate
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_modal
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_search
-	@rm -rf $(BUILD)/bench-run && /usr/bin/time -f "bench search: meshtune search configs/wt1700.yaml --threads 2 (whole command, plots included): %e s wall" \
-	    $(BUILD)/meshtune search configs/wt1700.yaml --out $(BUILD)/bench-run --threads 2 --quiet
+	@rm -rf $(BUILD)/bench-run; t0=$$(date +%s.%N); \
+	    $(BUILD)/meshtune search configs/wt1700.yaml --out $(BUILD)/bench-run --threads 2 --quiet && \
+	    echo "bench search: the whole default search (meshtune search configs/wt1700.yaml --threads 2, plots included):" \
+	         "$$(awk -v a=$$t0 -v b=$$(date +%s.%N) 'BEGIN{printf "%.2f", b - a}') s wall"
 
 $(BUILD)/bench_search: scripts/bench_search.c $(BUILD)/libmeshtune.a $(HDRS)
 	$(CC) $(STD) $(WARN) $(CFLAGS) $(CPPFLAGS) $< $(BUILD)/libmeshtune.a $(LDLIBS) -o $@
