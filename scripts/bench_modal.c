@@ -10,13 +10,6 @@
 
 #include "meshtune/io.h"
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 int main(void)
 {
     static mt_gearbox gb;
@@ -33,18 +26,18 @@ int main(void)
         double *K = malloc((size_t)n * n * sizeof *K), *A = malloc((size_t)n * n * sizeof *A);
         double *B = malloc((size_t)n * n * sizeof *B), *w = malloc((size_t)n * sizeof *w);
         mt_model_matrices(m, K, NULL);
-        double t0 = now();
+        double t0 = mt_clock();
         long k = 0;
-        for (; (k & 63) || now() - t0 < 1.5; k++) {
+        for (; (k & 63) || mt_clock() - t0 < 1.5; k++) {
             mt_modes *md;
             if (mt_modes_solve(m, &d, &md, &e))
                 return 1;
             mt_modes_destroy(md);
         }
-        double full = (now() - t0) / k;
-        t0 = now();
+        double full = (mt_clock() - t0) / k;
+        t0 = mt_clock();
         long j = 0;
-        for (; (j & 63) || now() - t0 < 1.5; j++) {
+        for (; (j & 63) || mt_clock() - t0 < 1.5; j++) {
             memcpy(A, K, (size_t)n * n * sizeof *A);
             memset(B, 0, (size_t)n * n * sizeof *B);
             for (int i = 0; i < n; i++)
@@ -52,7 +45,7 @@ int main(void)
             if (LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'U', n, A, n, B, n, w))
                 return 1;
         }
-        double bare = (now() - t0) / j;
+        double bare = (mt_clock() - t0) / j;
         printf("bench modal: %-9s %2d DOFs: mt_modes_solve %8.0f solves/s (%6.1f us), bare LAPACKE_dsygvd "
                "%8.0f solves/s (%6.1f us), ratio %.2f\n",
                f ? "planar" : "torsional", n, 1 / full, 1e6 * full, 1 / bare, 1e6 * bare, full / bare);

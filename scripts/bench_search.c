@@ -9,13 +9,6 @@
 
 #include "meshtune/io.h"
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 int main(void)
 {
     static mt_gearbox gb;
@@ -37,10 +30,10 @@ int main(void)
     mt_candidate *c = malloc((size_t)n * sizeof *c);
     for (int threads = 1; threads <= 2; threads++) {
         memcpy(c, c0, (size_t)n * sizeof *c);
-        double t0 = now();
+        double t0 = mt_clock();
         if (mt_search_run(&ctx, c, n, threads, 32, NULL, NULL, NULL, &e))
             return 1;
-        double wall = now() - t0, tr = 0, tm = 0, te = 0;
+        double wall = mt_clock() - t0, tr = 0, tm = 0, te = 0;
         int feas = 0;
         for (int i = 0; i < n; i++) {
             tr += c[i].t_refine;

@@ -40,6 +40,14 @@ void mt_error_clear(mt_error *e);
 mt_status mt_error_set(mt_error *e, mt_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Sets a located error in one call: code, file, field path, line, accepted range
+ * (any may be NULL or 0) and a printf-style message. Returns code. */
+mt_status mt_error_at(mt_error *e, mt_status code, const char *file, const char *path, int line, const char *range,
+                      const char *fmt, ...) __attribute__((format(printf, 7, 8)));
+
+/* Monotonic clock in seconds (for progress and benchmarks). */
+double mt_clock(void);
+
 /* Puts PREFIX before the message (truncating at the buffer's end). */
 void mt_error_prefix(mt_error *e, const char *prefix);
 

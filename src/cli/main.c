@@ -448,13 +448,6 @@ static int dir_nonempty(const char *d)
     return n > 0;
 }
 
-static double wall(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 typedef struct {
     mt_store *store;
     int quiet, tty, stop_after, run_done;
@@ -472,7 +465,7 @@ static int on_batch(void *user, mt_candidate *b, int n, int done, int total)
         return 1;
     }
     S->run_done += n;
-    double t = wall(), rate = S->run_done / fmax(t - S->t0, 1e-9);
+    double t = mt_clock(), rate = S->run_done / fmax(t - S->t0, 1e-9);
     double eta = (total - done) / fmax(rate, 1e-9);
     if (!S->quiet && (S->tty || t - S->last_print >= 5.0 || done == total)) {
         fprintf(stderr, "%ssearch: %d/%d candidates (%.0f %%), %.1f/s, ETA %.0f s%s", S->tty ? "\r" : "", done, total,
@@ -677,18 +670,18 @@ static int cmd_search(int argc, char **argv)
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    search_state S = {store, quiet, isatty(2), stop_after, 0, wall(), 0, 0, {0}, 0};
+    search_state S = {store, quiet, isatty(2), stop_after, 0, mt_clock(), 0, 0, {0}, 0};
     int todo = 0;
     for (int i = 0; i < n; i++)
         todo += !c[i].evaluated;
     if (!quiet)
         fprintf(stderr, "search: %d candidates, %d to evaluate, %d thread(s), results in %s\n", n, todo, threads, store_path);
-    double t0 = wall();
+    double t0 = mt_clock();
     if (mt_search_run(&ctx, c, n, threads, batch, &stop_flag, on_batch, &S, &e) != MT_OK) {
         rc = report_error(&e);
         goto done;
     }
-    double secs = wall() - t0;
+    double secs = mt_clock() - t0;
     if (S.tty && !quiet)
         fprintf(stderr, "\n");
     if (S.failed) {

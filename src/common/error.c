@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 const char *mt_status_str(mt_status s)
 {
@@ -82,4 +83,28 @@ void mt_error_prefix(mt_error *e, const char *prefix)
         o = rest;
     memcpy(e->message + p, old, o);
     e->message[p + o] = '\0';
+}
+
+mt_status mt_error_at(mt_error *e, mt_status code, const char *file, const char *path, int line, const char *range,
+                      const char *fmt, ...)
+{
+    if (!e)
+        return code;
+    va_list ap;
+    e->code = code;
+    va_start(ap, fmt);
+    vsnprintf(e->message, sizeof e->message, fmt, ap);
+    va_end(ap);
+    snprintf(e->file, sizeof e->file, "%s", file ? file : "");
+    snprintf(e->path, sizeof e->path, "%s", path ? path : "");
+    snprintf(e->range, sizeof e->range, "%s", range ? range : "");
+    e->line = line;
+    return code;
+}
+
+double mt_clock(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }

@@ -312,19 +312,12 @@ static mt_status bad(ctx *c, const char *path, const char *range, const char *fm
 
 static mt_status bad(ctx *c, const char *path, const char *range, const char *fmt, ...)
 {
-    mt_error *e = c->err;
-    if (!e)
-        return MT_ECONFIG;
+    char msg[MT_MSG_LEN];
     va_list ap;
-    e->code = MT_ECONFIG;
     va_start(ap, fmt);
-    vsnprintf(e->message, sizeof e->message, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    snprintf(e->file, sizeof e->file, "%s", c->file);
-    snprintf(e->path, sizeof e->path, "%s", path);
-    snprintf(e->range, sizeof e->range, "%s", range ? range : "");
-    e->line = yc_line(c->map, path);
-    return MT_ECONFIG;
+    return mt_error_at(c->err, MT_ECONFIG, c->file, path, yc_line(c->map, path), range, "%s", msg);
 }
 
 /* v within [lo, hi] (open ends where asked), else an error with the range. */

@@ -56,18 +56,12 @@ static mt_status fail(mt_error *err, const char *file, int line, const char *ran
 
 static mt_status fail(mt_error *err, const char *file, int line, const char *range, const char *fmt, ...)
 {
-    if (!err)
-        return MT_ECONFIG;
+    char msg[MT_MSG_LEN];
     va_list ap;
     va_start(ap, fmt);
-    err->code = MT_ECONFIG;
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    snprintf(err->file, sizeof err->file, "%s", file);
-    err->path[0] = '\0';
-    err->line = line;
-    snprintf(err->range, sizeof err->range, "%s", range ? range : "");
-    return MT_ECONFIG;
+    return mt_error_at(err, MT_ECONFIG, file, NULL, line, range, "%s", msg);
 }
 
 mt_status mt_ext_modes_load(const char *config_file, const mt_ext_source *src, mt_ext_list *out, mt_error *err)

@@ -31,19 +31,12 @@ static mt_status fault(walk *w, const char *path, int line, const char *range, c
 
 static mt_status fault(walk *w, const char *path, int line, const char *range, const char *fmt, ...)
 {
-    mt_error *e = w->err;
-    if (!e)
-        return MT_ECONFIG;
+    char msg[MT_MSG_LEN];
     va_list ap;
-    e->code = MT_ECONFIG;
     va_start(ap, fmt);
-    vsnprintf(e->message, sizeof e->message, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    snprintf(e->file, sizeof e->file, "%s", w->file);
-    snprintf(e->path, sizeof e->path, "%s", path);
-    snprintf(e->range, sizeof e->range, "%s", range ? range : "");
-    e->line = line;
-    return MT_ECONFIG;
+    return mt_error_at(w->err, MT_ECONFIG, w->file, path, line, range, "%s", msg);
 }
 
 static int record(walk *w, const char *path, int line)

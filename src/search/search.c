@@ -28,13 +28,6 @@
 #include <string.h>
 #include <time.h>
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 mt_status mt_search_prepare(const mt_gearbox *gb, const mt_gearbox_rating *rating, const mt_ext_list *ext, int n_ext,
                             mt_fidelity f, mt_search_ctx *ctx, mt_error *err)
 {
@@ -520,10 +513,10 @@ mt_status mt_candidate_analyze(const mt_search_ctx *ctx, const mt_candidate *c, 
     mt_status s;
     if ((s = mt_gearbox_rate(gb, r, err)) || (s = mt_model_from_gearbox(gb, r, ctx->fidelity, &ctx->damping, m, err)))
         return s;
-    double t0 = now();
+    double t0 = mt_clock();
     s = mt_modes_solve(*m, &ctx->damping, md, err);
     if (t_eigen)
-        *t_eigen = now() - t0;
+        *t_eigen = mt_clock() - t0;
     if (s || (s = mt_excitations_build(gb, r, *m, *md, ctx->ext, ctx->n_ext, &gb->campbell, set, err)) ||
         (s = mt_assess(set, &gb->campbell, &ctx->profile, c->stage, a, err)))
         return s;
@@ -538,9 +531,9 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
         c->evaluated = 1;
         return;
     }
-    double t0 = now();
+    double t0 = mt_clock();
     refine_candidate(ctx, c, R);
-    c->t_refine = now() - t0;
+    c->t_refine = mt_clock() - t0;
     c->nlopt_evals = R->evals;
     const char *why = failing(R);
     int k = slot_of(ctx, c->stage);
@@ -560,7 +553,7 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
         mt_excitation_set set;
         mt_assessment a;
         mt_error e;
-        double t1 = now();
+        double t1 = mt_clock();
         memset(&set, 0, sizeof set);
         memset(&a, 0, sizeof a);
         if (!gb || !r)
@@ -605,7 +598,7 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
                     snprintf(c->margin_what, sizeof c->margin_what, "%.40s vs model mode %.2f Hz", set.exc[be].name, T->f);
             }
         }
-        c->t_modal = now() - t1;
+        c->t_modal = mt_clock() - t1;
         mt_assessment_free(&a);
         mt_excitation_set_free(&set);
         mt_modes_destroy(md);
