@@ -102,6 +102,7 @@ static const bad_case cases[] = {
     {"unknown_key", "stages[2].modul_mm", 84, "did you mean 'module_mm'", "module_mm"},
     {"helix_45", "stages[2].helix_deg", 86, "45 is out of range", "0 <= helix_deg < 45 deg"},
     {"nan_width", "stages[2].pinion.face_width_mm", 89, "not a finite number", "finite"},
+    {"inf_stiffness", "main_shaft.stiffness_N_m_per_rad", 43, "'.inf' is not a finite number", "finite"},
     {"negative_width", "stages[2].pinion.face_width_mm", 89, "-180 is negative", "0 < face_width_mm"},
     {"assembly", "stages[0].ring.teeth", 59, "(23 + 104) / 3 is not an integer", ""},
     {"neighbour", "stages[0].planets", 50, "neighbour condition fails", ""},
