@@ -19,11 +19,13 @@ typedef enum {
 const char *mt_family_name(mt_family f);
 
 typedef struct {
-    int n, nbody, nspring, ngroup;
+    int n, nbody, nspring, ngroup; /* n: DOFs */
+    int nmodes;            /* modes held: n for a full solve, those in the window otherwise */
+    double window_lo, window_hi; /* Hz; 0 and infinity for a full solve */
     double *omega2;        /* eigenvalue w^2, rad^2/s^2 (0 for rigid modes) */
     double *f;             /* undamped natural frequency, Hz */
     double *zeta, *fd, *sigma; /* damping ratio, damped frequency (Hz), real part (1/s) */
-    double *phi;           /* mode shapes, column i = mode i, M-normalized (n x n) */
+    double *phi;           /* mode shapes, column i = mode i, M-normalized (n x nmodes) */
     double *spring_share;  /* [i * nspring + s]: strain-energy share of spring s in mode i */
     double *group_share;   /* [i * ngroup + g]: share of mesh group g (all its planets) */
     double *body_ke;       /* [i * nbody + b]: kinetic-energy share of body b */
@@ -41,6 +43,11 @@ typedef struct {
  * c (mesh damping, set by the builder), which makes the problem non-proportional and
  * is solved as a complex eigenproblem of the first-order system (dgeev). */
 mt_status mt_modes_solve(const mt_model *m, const mt_damping *d, mt_modes **out, mt_error *err);
+
+/* The modes with f_lo <= f <= f_hi only (LAPACKE_dsygvx, RANGE 'V'): the same
+ * quantities as mt_modes_solve for those modes. */
+mt_status mt_modes_solve_window(const mt_model *m, const mt_damping *d, double f_lo, double f_hi, mt_modes **out,
+                                mt_error *err);
 void mt_modes_destroy(mt_modes *md);
 
 /* A mode list from another tool, in the format of the paper's lists: CSV with a

@@ -35,6 +35,7 @@ static void usage(FILE *fp)
             "  --format text|csv|json  (modes)\n"
             "  --fidelity torsional|planar  (modes, campbell) model fidelity (default torsional)\n"
             "  --shapes             (modes) also print the mode shapes\n"
+            "  --window LO:HI       (modes) only the modes from LO to HI Hz (LAPACKE dsygvx)\n"
             "  --out DIR            also write the results into DIR (rate.txt and rate.json; modes.txt,\n"
             "                       modes.csv and modes.json)\n"
             "  --quiet              nothing on standard output (with --out)\n"
@@ -225,7 +226,7 @@ static void pipeline_free(pipeline *p)
     memset(p, 0, sizeof *p);
 }
 
-static int pipeline_run(const char *config, mt_fidelity fid, pipeline *p)
+static int pipeline_run(const char *config, mt_fidelity fid, double wlo, double whi, pipeline *p)
 {
     mt_error e;
     memset(p, 0, sizeof *p);
@@ -239,7 +240,8 @@ static int pipeline_run(const char *config, mt_fidelity fid, pipeline *p)
         return report_error(&e);
     mt_damping dmp = {p->gb->modal_damping, p->gb->mesh_damping};
     if (mt_gearbox_rate(p->gb, p->r, &e) != MT_OK || mt_model_from_gearbox(p->gb, p->r, fid, &dmp, &p->m, &e) != MT_OK ||
-        mt_modes_solve(p->m, &dmp, &p->md, &e) != MT_OK) {
+        (whi > 0 ? mt_modes_solve_window(p->m, &dmp, wlo, whi, &p->md, &e)
+                 : mt_modes_solve(p->m, &dmp, &p->md, &e)) != MT_OK) {
         if (!e.file[0])
             snprintf(e.file, sizeof e.file, "%s", config);
         return report_error(&e);
@@ -253,6 +255,7 @@ static int pipeline_run(const char *config, mt_fidelity fid, pipeline *p)
 typedef struct {
     const char *config, *out, *format, *fidelity;
     int quiet, shapes;
+    double wlo, whi; /* --window LO:HI in Hz; whi 0 = all modes */
 } opts;
 
 /* Parses the options shared by modes and campbell; 0 on success. */
@@ -262,9 +265,19 @@ static int parse_opts(const char *cmd, int argc, char **argv, opts *o)
     o->format = "text";
     o->fidelity = "torsional";
     o->quiet = o->shapes = 0;
+    o->wlo = o->whi = 0;
     for (int i = 0; i < argc; i++) {
         if (!strcmp(argv[i], "--format") && i + 1 < argc)
             o->format = argv[++i];
+        else if (!strcmp(argv[i], "--window") && i + 1 < argc) {
+            char *end;
+            const char *w = argv[++i];
+            o->wlo = strtod(w, &end);
+            if (*end != ':' || !(o->wlo >= 0) || (o->whi = strtod(end + 1, &end), *end) || !(o->whi > o->wlo)) {
+                fprintf(stderr, "meshtune %s: --window takes LO:HI in Hz with 0 <= LO < HI, not '%s'\n", cmd, w);
+                return 2;
+            }
+        }
         else if (!strcmp(argv[i], "--fidelity") && i + 1 < argc)
             o->fidelity = argv[++i];
         else if (!strcmp(argv[i], "--out") && i + 1 < argc)
@@ -315,7 +328,7 @@ static int cmd_modes(int argc, char **argv)
     }
     pipeline p;
     mt_fidelity fid = strcmp(o.fidelity, "planar") ? MT_FID_TORSIONAL : MT_FID_PLANAR;
-    if ((rc = pipeline_run(o.config, fid, &p)))
+    if ((rc = pipeline_run(o.config, fid, o.wlo, o.whi, &p)))
         goto done;
     modes_ctx x = {p.gb, p.m, p.md, p.ext, p.n_ext, o.shapes, fmt};
     if (o.out) {
@@ -366,7 +379,11 @@ static int cmd_campbell(int argc, char **argv)
     memset(&set, 0, sizeof set);
     memset(&a, 0, sizeof a);
     mt_fidelity fid = strcmp(o.fidelity, "planar") ? MT_FID_TORSIONAL : MT_FID_PLANAR;
-    if ((rc = pipeline_run(o.config, fid, &p)))
+    if (o.whi > 0) {
+        fprintf(stderr, "meshtune campbell: --window is for modes; the assessment needs every mode\n");
+        return 2;
+    }
+    if ((rc = pipeline_run(o.config, fid, 0, 0, &p)))
         goto done;
     const mt_campbell_cfg *cfg = &p.gb->campbell;
     if (mt_excitations_build(p.gb, p.r, p.m, p.md, p.ext, p.n_ext, cfg, &set, &e) != MT_OK ||
@@ -583,7 +600,7 @@ static int cmd_search(int argc, char **argv)
     mt_store *store = NULL;
     mt_search_ctx ctx;
     mt_error e;
-    if ((rc = pipeline_run(config, fid, &p)))
+    if ((rc = pipeline_run(config, fid, 0, 0, &p)))
         goto done;
     if (mt_search_prepare(p.gb, p.r, p.ext, p.n_ext, fid, &ctx, &e) != MT_OK) {
         if (!e.file[0])

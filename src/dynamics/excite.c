@@ -171,7 +171,7 @@ mt_status mt_excitations_build(const mt_gearbox *gb, const mt_gearbox_rating *r,
 
     /* targets */
     int nt = 0;
-    for (int i = 0; i < md->n; i++)
+    for (int i = 0; i < md->nmodes; i++)
         nt += !md->rigid[i];
     for (int j = 0; j < n_ext; j++)
         nt += ext[j].n;
@@ -188,7 +188,7 @@ mt_status mt_excitations_build(const mt_gearbox *gb, const mt_gearbox_rating *r,
         return mt_error_set(err, MT_ENOMEM, "out of memory");
     }
     int t = 0;
-    for (int i = 0; i < md->n; i++)
+    for (int i = 0; i < md->nmodes; i++)
         if (!md->rigid[i])
             s->tgt[t++] = (mt_target){md->f[i], md->zeta[i], -1, i};
     for (int j = 0; j < n_ext; j++)

@@ -54,14 +54,14 @@ static void jnum(FILE *fp, double v)
 mt_status mt_write_modes(FILE *fp, mt_format fmt, const mt_gearbox *gb, const mt_model *m, const mt_modes *md,
                          const mt_ext_list *ext, int n_ext, int shapes)
 {
-    int total = md->n;
+    int total = md->nmodes;
     for (int e = 0; e < n_ext; e++)
         total += ext[e].n;
     row *rows = malloc((size_t)total * sizeof *rows);
     if (!rows)
         return MT_ENOMEM;
     int k = 0;
-    for (int i = 0; i < md->n; i++)
+    for (int i = 0; i < md->nmodes; i++)
         rows[k++] = (row){md->f[i], -1, i};
     for (int e = 0; e < n_ext; e++)
         for (int i = 0; i < ext[e].n; i++)
@@ -78,6 +78,9 @@ mt_status mt_write_modes(FILE *fp, mt_format fmt, const mt_gearbox *gb, const mt
                     gb->modal_damping > 0 ? " + modal" : "");
         else
             fprintf(fp, "damping: modal ratio %.3f\n", gb->modal_damping);
+        if (isfinite(md->window_hi))
+            fprintf(fp, "model modes from %.2f to %.2f Hz only (%d of %d)\n", md->window_lo, md->window_hi, md->nmodes,
+                    md->n);
         for (int e = 0; e < n_ext; e++)
             fprintf(fp, "external list %s (%s): %d modes, covers %.2f .. %.2f Hz only; outside that window no "
                         "mode listed means no data, not no mode\n",
@@ -123,7 +126,7 @@ mt_status mt_write_modes(FILE *fp, mt_format fmt, const mt_gearbox *gb, const mt
         }
         if (shapes) {
             fprintf(fp, "\nmode shapes (model modes, largest component = 1):\n");
-            for (int i = 0; i < md->n; i++) {
+            for (int i = 0; i < md->nmodes; i++) {
                 const double *ph = md->phi + (size_t)i * md->n;
                 double mx = 0;
                 for (int j = 0; j < md->n; j++)

@@ -1,7 +1,8 @@
 /* Modal analysis of the drivetrain model.
  *
  * K phi = w^2 M phi with M diagonal positive definite: LAPACKE_dsygvd (itype 1,
- * divide and conquer), eigenvectors M-normalized (phi^T M phi = 1). Modes with
+ * divide and conquer) for all modes, LAPACKE_dsygvx (RANGE 'V') for the modes in a
+ * frequency window; eigenvectors M-normalized (phi^T M phi = 1). Modes with
  * w^2 below 1e-10 of the largest are rigid-body modes (f = 0).
  * Mesh strain-energy share of mode i in spring s (DESIGN.md, Velex):
  *   rho_is = k_s (v_s . phi_i)^2 / (phi_i^T K phi_i);  sum over springs = 1.
@@ -12,8 +13,8 @@
  * Damping: a modal ratio zeta gives sigma = -zeta w, w_d = w sqrt(1 - zeta^2). With
  * spring damping C (non-proportional) the first-order system
  *   [0 I; -M^-1 K  -M^-1 C] is solved with LAPACKE_dgeev; each complex pair gives
- * w_n = |lambda|, zeta = -Re(lambda) / |lambda|, w_d = Im(lambda), assigned to the
- * undamped modes in order of w_n (light damping keeps that order).
+ * w_n = |lambda|, zeta = -Re(lambda) / |lambda|, w_d = Im(lambda), and goes to the
+ * undamped mode whose w is nearest (light damping keeps modes apart).
  */
 #include "meshtune/modal.h"
 
@@ -127,8 +128,8 @@ static mt_status complex_damping(const mt_model *m, mt_modes *md, const double *
         goto out;
     }
     memcpy(C, Cs, (size_t)n * n * sizeof *C);
-    if (modal_ratio > 0.0) /* C += M Phi diag(2 zeta w) Phi^T M */
-        for (int i = 0; i < n; i++) {
+    if (modal_ratio > 0.0) /* C += M Phi diag(2 zeta w) Phi^T M, over the modes held */
+        for (int i = 0; i < md->nmodes; i++) {
             double w = sqrt(fmax(md->omega2[i], 0.0)), c = 2.0 * modal_ratio * w;
             if (c == 0.0)
                 continue;
@@ -163,14 +164,27 @@ static mt_status complex_damping(const mt_model *m, mt_modes *md, const double *
         np++;
     }
     qsort(pairs, (size_t)np, sizeof pairs[0], cmp_triple);
-    for (int i = 0, e = 0; i < n; i++) {
-        if (md->rigid[i] || e >= np)
-            continue;
-        md->zeta[i] = pairs[e][1];
-        md->fd[i] = pairs[e][2] / (2.0 * M_PI);
-        md->sigma[i] = -pairs[e][1] * pairs[e][0];
-        e++;
+    unsigned char *used = calloc((size_t)(np ? np : 1), 1);
+    if (!used) {
+        st = mt_error_set(err, MT_ENOMEM, "out of memory");
+        goto out;
     }
+    for (int i = 0; i < md->nmodes; i++) {
+        if (md->rigid[i])
+            continue;
+        double w = sqrt(md->omega2[i]);
+        int best = -1;
+        for (int k = 0; k < np; k++)
+            if (!used[k] && (best < 0 || fabs(pairs[k][0] - w) < fabs(pairs[best][0] - w)))
+                best = k;
+        if (best < 0)
+            continue;
+        used[best] = 1;
+        md->zeta[i] = pairs[best][1];
+        md->fd[i] = pairs[best][2] / (2.0 * M_PI);
+        md->sigma[i] = -pairs[best][1] * pairs[best][0];
+    }
+    free(used);
     md->damped_complex = 1;
 out:
     free(C);
@@ -236,7 +250,8 @@ static void classify(const mt_model *m, mt_modes *md, int i, const double *ph, d
     }
 }
 
-mt_status mt_modes_solve(const mt_model *m, const mt_damping *d, mt_modes **out, mt_error *err)
+static mt_status solve(const mt_model *m, const mt_damping *d, int window, double f_lo, double f_hi, mt_modes **out,
+                       mt_error *err)
 {
     *out = NULL;
     const int n = m->n;
@@ -253,6 +268,9 @@ mt_status mt_modes_solve(const mt_model *m, const mt_damping *d, mt_modes **out,
         return mt_error_set(err, MT_ENOMEM, "out of memory");
     const int ns = m->nspring ? m->nspring : 1, ng = m->ngroup ? m->ngroup : 1;
     md->n = n;
+    md->nmodes = n;
+    md->window_lo = window ? f_lo : 0.0;
+    md->window_hi = window ? f_hi : INFINITY;
     md->nbody = m->nbody;
     md->nspring = m->nspring;
     md->ngroup = m->ngroup;
@@ -288,14 +306,41 @@ mt_status mt_modes_solve(const mt_model *m, const mt_damping *d, mt_modes **out,
     memcpy(Kc, K, nn * sizeof *K);
     for (int j = 0; j < n; j++)
         B[(size_t)j * n + j] = m->mass[j];
-    lapack_int info = LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'U', n, Kc, n, B, n, md->omega2);
-    if (info != 0) {
-        st = mt_error_set(err, MT_ENUMERIC, "LAPACKE_dsygvd failed (info %d)", (int)info);
-        goto fail;
-    }
-    memcpy(md->phi, Kc, nn * sizeof *Kc);
-    double lmax = fabs(md->omega2[n - 1]);
+    /* the largest eigenvalue sets the rigid-body threshold: Gershgorin bound of M^-1 K */
+    double lmax = 0;
     for (int i = 0; i < n; i++) {
+        double r = 0;
+        for (int j = 0; j < n; j++)
+            r += fabs(K[(size_t)j * n + i]);
+        lmax = fmax(lmax, r / m->mass[i]);
+    }
+    if (!window) {
+        lapack_int info = LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'U', n, Kc, n, B, n, md->omega2);
+        if (info != 0) {
+            st = mt_error_set(err, MT_ENUMERIC, "LAPACKE_dsygvd failed (info %d)", (int)info);
+            goto fail;
+        }
+        memcpy(md->phi, Kc, nn * sizeof *Kc);
+        lmax = fabs(md->omega2[n - 1]);
+    } else {
+        double wl = 2.0 * M_PI * f_lo, wu = 2.0 * M_PI * f_hi;
+        double vl = f_lo > 0 ? wl * wl : -1e-8 * lmax, vu = wu * wu;
+        lapack_int found = 0, *ifail = malloc((size_t)n * sizeof *ifail);
+        if (!ifail) {
+            st = mt_error_set(err, MT_ENOMEM, "out of memory");
+            goto fail;
+        }
+        lapack_int info = LAPACKE_dsygvx(LAPACK_COL_MAJOR, 1, 'V', 'V', 'U', n, Kc, n, B, n, vl, vu, 0, 0,
+                                         2.0 * LAPACKE_dlamch('S'), &found, md->omega2, md->phi, n, ifail);
+        free(ifail);
+        if (info != 0) {
+            st = mt_error_set(err, MT_ENUMERIC, "LAPACKE_dsygvx failed (info %d)", (int)info);
+            goto fail;
+        }
+        md->nmodes = (int)found;
+    }
+    const int nm = md->nmodes;
+    for (int i = 0; i < nm; i++) {
         double *ph = md->phi + (size_t)i * n;
         if (md->omega2[i] < 1e-10 * lmax) {
             md->rigid[i] = 1;
@@ -341,16 +386,16 @@ mt_status mt_modes_solve(const mt_model *m, const mt_damping *d, mt_modes **out,
         }
         classify(m, md, i, ph, ke);
     }
-    for (int i = 0; i < n;) { /* multiplicity: equal frequencies to 1e-7 relative */
+    for (int i = 0; i < nm;) { /* multiplicity: equal frequencies to 1e-7 relative */
         int j = i + 1;
-        while (j < n && fabs(md->f[j] - md->f[i]) <= 1e-7 * md->f[i] + 1e-9)
+        while (j < nm && fabs(md->f[j] - md->f[i]) <= 1e-7 * md->f[i] + 1e-9)
             j++;
         for (int k = i; k < j; k++)
             md->multiplicity[k] = j - i;
         i = j;
     }
     double zm = d ? d->modal_ratio : 0.0;
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < nm; i++) {
         if (md->rigid[i])
             continue;
         double w = sqrt(md->omega2[i]);
@@ -373,4 +418,17 @@ fail:
     free(Cs);
     mt_modes_destroy(md);
     return st;
+}
+
+mt_status mt_modes_solve(const mt_model *m, const mt_damping *d, mt_modes **out, mt_error *err)
+{
+    return solve(m, d, 0, 0.0, INFINITY, out, err);
+}
+
+mt_status mt_modes_solve_window(const mt_model *m, const mt_damping *d, double f_lo, double f_hi, mt_modes **out,
+                                mt_error *err)
+{
+    if (!(f_lo >= 0.0) || !(f_hi > f_lo) || !isfinite(f_hi))
+        return mt_error_set(err, MT_EINVAL, "frequency window %g .. %g Hz is empty", f_lo, f_hi);
+    return solve(m, d, 1, f_lo, f_hi, out, err);
 }

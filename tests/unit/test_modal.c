@@ -298,6 +298,46 @@ static void wt1700_invariants_at(mt_fidelity f)
     mt_model_destroy(m);
 }
 
+/* The windowed solve (dsygvx) returns exactly the full solve's modes inside the window. */
+static void window_solve(void **st)
+{
+    (void)st;
+    mt_gearbox gb;
+    static mt_gearbox_rating r;
+    mt_error e;
+    mt_model *m;
+    mt_modes *full, *win;
+    assert_int_equal(mt_config_load("configs/wt1700.yaml", &gb, &e), MT_OK);
+    assert_int_equal(mt_gearbox_rate(&gb, &r, &e), MT_OK);
+    mt_damping d = {0.02, 0};
+    assert_int_equal(mt_model_from_gearbox(&gb, &r, MT_FID_PLANAR, &d, &m, &e), MT_OK);
+    assert_int_equal(mt_modes_solve(m, &d, &full, &e), MT_OK);
+    assert_int_equal(mt_modes_solve_window(m, &d, 100.0, 1000.0, &win, &e), MT_OK);
+    int k = 0;
+    for (int i = 0; i < full->nmodes; i++) {
+        if (full->f[i] < 100.0 || full->f[i] > 1000.0)
+            continue;
+        assert_true(k < win->nmodes);
+        assert_rel(win->f[k], full->f[i], 1e-9);
+        assert_int_equal(win->family[k], full->family[i]);
+        assert_int_equal(win->multiplicity[k], full->multiplicity[i]);
+        if (full->multiplicity[i] == 1) /* a repeated pair's basis is not unique */
+            for (int g = 0; g < m->ngroup; g++)
+                assert_near(win->group_share[(size_t)k * m->ngroup + g], full->group_share[(size_t)i * m->ngroup + g], 1e-8);
+        k++;
+    }
+    assert_int_equal(k, win->nmodes);
+    assert_true(k > 5);
+    assert_int_equal(win->nrigid, 0);
+    mt_modes_destroy(win);
+    assert_int_equal(mt_modes_solve_window(m, &d, 0.0, 50.0, &win, &e), MT_OK);
+    assert_int_equal(win->nrigid, 1); /* the window from 0 holds the rigid-body mode */
+    mt_modes_destroy(win);
+    assert_int_equal(mt_modes_solve_window(m, &d, 50.0, 10.0, &win, &e), MT_EINVAL);
+    mt_modes_destroy(full);
+    mt_model_destroy(m);
+}
+
 static void wt1700_torsional(void **st) { (void)st; wt1700_invariants_at(MT_FID_TORSIONAL); }
 static void wt1700_planar(void **st) { (void)st; wt1700_invariants_at(MT_FID_PLANAR); }
 
@@ -376,6 +416,7 @@ int main(void)
         cmocka_unit_test(v2_lin_parker_n3), cmocka_unit_test(v2_rescaled_units), cmocka_unit_test(v2_structure_n4_n5),
         cmocka_unit_test(v3_kahraman),      cmocka_unit_test(two_dof_closed_form), cmocka_unit_test(grounded_chain),
         cmocka_unit_test(wt1700_torsional), cmocka_unit_test(wt1700_planar),     cmocka_unit_test(bad_models),
+        cmocka_unit_test(window_solve),
         cmocka_unit_test(external_lists),
     };
     return cmocka_run_group_tests_name("modal", tests, NULL, NULL);
