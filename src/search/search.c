@@ -390,9 +390,18 @@ static void refine_candidate(const mt_search_ctx *ctx, mt_candidate *c, refine *
 {
     const mt_search_cfg *s = &ctx->gb->search;
     setup_refine(ctx, c, R);
-    if (c->kind == MT_CAND_ORIGINAL) { /* as configured: the shift sum follows from a_w */
-        double v[2] = {c->beta_fixed, c->x1_fixed};
-        at(R, v);
+    if (c->kind == MT_CAND_ORIGINAL) { /* exactly as configured, both shifts as given */
+        const mt_stage *st = &ctx->gb->stages[c->stage];
+        mt_error e;
+        R->sp.beta = st->beta;
+        R->sp.g[0].x = st->gear[MT_PINION].x;
+        R->sp.g[1].x = st->gear[MT_WHEEL].x;
+        R->ok = !mt_pair_geometry(&R->sp, &R->g, &e) && !mt_rate_pair(&R->sp, &R->g, &R->in, &R->r, &e);
+        R->v[0] = R->sp.beta;
+        R->v[1] = R->sp.g[0].x;
+        R->evals = 1;
+        if (R->ok)
+            fill_con(R);
         fill_geometry(c, R);
         return;
     }
