@@ -19,7 +19,7 @@ typedef struct {
     int stage;
     int z1, z2;
     double m_n;                  /* m */
-    double beta_fixed, x1_fixed; /* original and references: as given, not refined */
+    double beta_fixed, x1_fixed, x2_fixed; /* original and references: as given, not refined */
     /* results */
     int evaluated, feasible;
     char reason[96];             /* why infeasible ("" if feasible) */

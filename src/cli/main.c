@@ -688,11 +688,12 @@ static int cmd_search(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     search_state S = {store, quiet, isatty(2), stop_after, 0, mt_clock(), 0, 0, {0}, 0};
-    int todo = 0;
+    int pending = 0;
     for (int i = 0; i < n; i++)
-        todo += !c[i].evaluated;
+        pending += !c[i].evaluated;
     if (!quiet)
-        fprintf(stderr, "search: %d candidates, %d to evaluate, %d thread(s), results in %s\n", n, todo, threads, store_path);
+        fprintf(stderr, "search: %d candidates, %d to evaluate, %d thread(s), results in %s\n", n, pending, threads,
+                store_path);
     double t0 = mt_clock();
     if (mt_search_run(&ctx, c, n, threads, batch, &stop_flag, on_batch, &S, &e) != MT_OK) {
         rc = report_error(&e);

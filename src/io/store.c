@@ -29,7 +29,7 @@ typedef struct {
 #define CT(n, f) {n, T_TEXT, offsetof(mt_candidate, f), sizeof(((mt_candidate *)0)->f)}
 static const col cols[] = {
     CT("key", key), CI("kind", kind), CI("stage", stage), CI("z1", z1), CI("z2", z2), CR("m_n_m", m_n),
-    CR("beta_fixed_rad", beta_fixed), CR("x1_fixed", x1_fixed), CI("feasible", feasible), CT("reason", reason),
+    CR("beta_fixed_rad", beta_fixed), CR("x1_fixed", x1_fixed), CR("x2_fixed", x2_fixed), CI("feasible", feasible), CT("reason", reason),
     CR("beta_rad", beta), CR("x1", x1), CR("x2", x2), CR("a_w_m", a_w), CR("ratio", ratio), CR("ratio_err", ratio_err),
     CR("S_H1", S_H[0]), CR("S_H2", S_H[1]), CR("S_F1", S_F[0]), CR("S_F2", S_F[1]), CR("safety", safety),
     CR("eps_alpha", eps_alpha), CR("eps_beta", eps_beta), CR("s_an1_mn", s_an[0]), CR("s_an2_mn", s_an[1]),

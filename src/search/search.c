@@ -123,6 +123,7 @@ int mt_search_enumerate(const mt_search_ctx *ctx, mt_candidate **out, mt_error *
         c[n].m_n = st->m_n;
         c[n].beta_fixed = st->beta;
         c[n].x1_fixed = st->gear[MT_PINION].x;
+        c[n].x2_fixed = st->gear[MT_WHEEL].x;
         n++;
         for (int r = 0; r < s->n_refs; r++) {
             if (s->refs[r].stage != si)
@@ -136,6 +137,7 @@ int mt_search_enumerate(const mt_search_ctx *ctx, mt_candidate **out, mt_error *
             c[n].m_n = s->refs[r].m_n;
             c[n].beta_fixed = s->refs[r].beta;
             c[n].x1_fixed = s->refs[r].x1;
+            c[n].x2_fixed = s->refs[r].x2;
             n++;
         }
         for (int mi = 0; mi < s->n_modules; mi++) {
@@ -390,37 +392,17 @@ static void refine_candidate(const mt_search_ctx *ctx, mt_candidate *c, refine *
 {
     const mt_search_cfg *s = &ctx->gb->search;
     setup_refine(ctx, c, R);
-    if (c->kind == MT_CAND_ORIGINAL) { /* exactly as configured, both shifts as given */
-        const mt_stage *st = &ctx->gb->stages[c->stage];
+    if (c->kind != MT_CAND_SPACE) { /* the configured design and the references: as given */
         mt_error e;
-        R->sp.beta = st->beta;
-        R->sp.g[0].x = st->gear[MT_PINION].x;
-        R->sp.g[1].x = st->gear[MT_WHEEL].x;
+        R->sp.beta = c->beta_fixed;
+        R->sp.g[0].x = c->x1_fixed;
+        R->sp.g[1].x = c->x2_fixed;
         R->ok = !mt_pair_geometry(&R->sp, &R->g, &e) && !mt_rate_pair(&R->sp, &R->g, &R->in, &R->r, &e);
         R->v[0] = R->sp.beta;
         R->v[1] = R->sp.g[0].x;
         R->evals = 1;
         if (R->ok)
             fill_con(R);
-        fill_geometry(c, R);
-        return;
-    }
-    if (c->kind == MT_CAND_REFERENCE) { /* as published: both shifts given */
-        for (int r = 0; r < s->n_refs; r++)
-            if (s->refs[r].stage == c->stage && s->refs[r].z1 == c->z1 && s->refs[r].z2 == c->z2 &&
-                s->refs[r].beta == c->beta_fixed && s->refs[r].x1 == c->x1_fixed) {
-                mt_error e;
-                R->sp.beta = s->refs[r].beta;
-                R->sp.g[0].x = s->refs[r].x1;
-                R->sp.g[1].x = s->refs[r].x2;
-                R->ok = !mt_pair_geometry(&R->sp, &R->g, &e) && !mt_rate_pair(&R->sp, &R->g, &R->in, &R->r, &e);
-                R->v[0] = R->sp.beta;
-                R->v[1] = R->sp.g[0].x;
-                R->evals = 1;
-                if (R->ok)
-                    fill_con(R);
-                break;
-            }
         fill_geometry(c, R);
         return;
     }
@@ -704,32 +686,32 @@ mt_status mt_search_run(const mt_search_ctx *ctx, mt_candidate *c, int n, int th
 {
     if (batch < 1)
         batch = 1;
-    int *todo = malloc((size_t)(n ? n : 1) * sizeof *todo), nt = 0, done = 0;
-    if (!todo)
+    int *pending = malloc((size_t)(n ? n : 1) * sizeof *pending), nt = 0, done = 0;
+    if (!pending)
         return mt_error_set(err, MT_ENOMEM, "out of memory");
     for (int i = 0; i < n; i++) {
         if (c[i].evaluated)
             done++;
         else
-            todo[nt++] = i;
+            pending[nt++] = i;
     }
     mt_candidate *buf = malloc((size_t)batch * sizeof *buf);
     if (!buf) {
-        free(todo);
+        free(pending);
         return mt_error_set(err, MT_ENOMEM, "out of memory");
     }
     for (int s = 0; s < nt && !(stop && *stop); s += batch) {
         int cnt = nt - s < batch ? nt - s : batch;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
         for (int q = 0; q < cnt; q++)
-            mt_candidate_evaluate(ctx, &c[todo[s + q]]);
+            mt_candidate_evaluate(ctx, &c[pending[s + q]]);
         for (int q = 0; q < cnt; q++)
-            buf[q] = c[todo[s + q]];
+            buf[q] = c[pending[s + q]];
         done += cnt;
         if (fn && fn(user, buf, cnt, done, n))
             break;
     }
     free(buf);
-    free(todo);
+    free(pending);
     return MT_OK;
 }
