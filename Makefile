@@ -1,7 +1,7 @@
 # meshtune build. `make run` and `make test` do everything on a fresh Debian 12
 # machine (as root): they call `make deps`, which installs only what is missing.
 CC      ?= cc
-STD      = -std=c11 -D_XOPEN_SOURCE=700 -fopenmp
+STD      = -std=c11 -D_XOPEN_SOURCE=700 -fopenmp -fno-math-errno
 WARN     = -Wall -Wextra -Wpedantic -Werror
 CFLAGS  ?= -O2 -g
 CPPFLAGS = -Iinclude -Isrc

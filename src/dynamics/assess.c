@@ -89,6 +89,19 @@ mt_status mt_profile_build(const mt_gearbox *gb, double to_axis, mt_profile *p, 
     return MT_OK;
 }
 
+/* sum_b p_b A(k n_b, zeta): the hot loop of a search (every weighted pair, every
+ * profile bin), written so that the compiler vectorizes it. */
+static double profile_amplification(const mt_profile *p, double k, double zeta)
+{
+    double acc = 0.0, z2 = 4.0 * zeta * zeta;
+#pragma omp simd reduction(+ : acc)
+    for (int b = 0; b < p->n; b++) {
+        double r = k * p->speed[b], a = 1.0 - r * r;
+        acc += p->share[b] / sqrt(a * a + z2 * r * r);
+    }
+    return acc;
+}
+
 mt_status mt_assess(const mt_excitation_set *s, const mt_campbell_cfg *cfg, const mt_profile *p, int focus_stage,
                     mt_assessment *a, mt_error *err)
 {
@@ -175,8 +188,7 @@ mt_status mt_assess(const mt_excitation_set *s, const mt_campbell_cfg *cfg, cons
                 a->bands_exc = e;
                 a->bands_tgt = t;
             }
-            for (int b = 0; b < p->n; b++)
-                a->exposure += p->share[b] * w * mt_amplification(x->order * p->speed[b] / 60.0 / T->f, z);
+            a->exposure += w * profile_amplification(p, x->order / (60.0 * T->f), z);
         }
         if (a->nearest[e] < 0)
             a->verdict[e] = s->n_ext && !a->covered[e] ? MT_VERDICT_NOT_COVERED : MT_VERDICT_NO_MODE;
