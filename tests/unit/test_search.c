@@ -160,11 +160,38 @@ static void threads_do_not_matter(void **st)
     free(b);
 }
 
+/* Hunting-tooth rules: 'require' rejects gcd != 1, 'penalize' ranks hunting pairs first. */
+static void hunting_rules(void **st)
+{
+    (void)st;
+    mt_gearbox gb = F.gb;
+    mt_search_ctx ctx = F.ctx;
+    ctx.gb = &gb;
+    gb.search.hunting = MT_HUNT_REQUIRE;
+    mt_candidate c = *find("hss:22/90/m9"); /* gcd(22, 90) = 2 */
+    mt_candidate_evaluate(&ctx, &c);
+    assert_false(c.feasible);
+    assert_string_equal(c.reason, "not a hunting-tooth pair");
+    mt_candidate h = *find("hss:22/91/m9"); /* gcd 1 */
+    mt_candidate_evaluate(&ctx, &h);
+    assert_true(h.feasible);
+    gb.search.hunting = MT_HUNT_PENALIZE;
+    mt_candidate a = *find("hss:22/90/m9"), b = h;
+    mt_candidate_evaluate(&ctx, &a);
+    assert_true(a.feasible);
+    /* make the non-hunting pair better on every later key: the rule still puts it after */
+    a.stage_margin_bands = b.stage_margin_bands + 1.0;
+    a.exposure = b.exposure - 1.0;
+    assert_true(mt_candidate_compare(&b, &a, &gb.search) < 0);
+    gb.search.hunting = MT_HUNT_WARN;
+    assert_true(mt_candidate_compare(&a, &b, &gb.search) < 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(space), cmocka_unit_test(paper_tuple_feasible), cmocka_unit_test(paper_reference),
-        cmocka_unit_test(threads_do_not_matter),
+        cmocka_unit_test(threads_do_not_matter), cmocka_unit_test(hunting_rules),
     };
     return cmocka_run_group_tests_name("search", tests, setup, teardown);
 }
