@@ -534,6 +534,11 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
     c->exposure = c->amp_max = c->dwell = c->stage_amp = NAN;
     if (!why && c->ratio_err > ctx->gb->search.ratio_tolerance + 1e-12)
         why = "ratio outside the tolerance";
+    if (!why && R->ok > 0 && fabs(c->a_w - ctx->a_w0[k]) > ctx->gb->stages[c->stage].centre_tolerance) {
+        snprintf(c->reason, sizeof c->reason, "centre distance not held (%.4f mm, housing %.4f mm)", c->a_w * 1e3,
+                 ctx->a_w0[k] * 1e3);
+        why = c->reason;
+    }
     if (!why && ctx->gb->search.hunting == MT_HUNT_REQUIRE && c->gcd != 1)
         why = "not a hunting-tooth pair";
     if (R->ok > 0) {

@@ -109,6 +109,12 @@ static void paper_reference(void **st)
     /* the paper's redesign leaves the 1x mesh 1.07 % from the 670.8 Hz mode of the
      * original list: |663.667 - 670.818| / 670.818 = 0.01066 */
     assert_near(c.stage_margin, fabs(1810 * 22 / 60.0 - 670.8180) / 670.8180, 1e-6);
+    /* a reference whose shifts do not hold the housing's centre distance is infeasible */
+    mt_candidate bad = *find("hss:ref:paper");
+    bad.x2_fixed = 0.2062;
+    mt_candidate_evaluate(&F.ctx, &bad);
+    assert_false(bad.feasible);
+    assert_non_null(strstr(bad.reason, "centre distance not held"));
     mt_candidate o = *find("hss:original");
     mt_candidate_evaluate(&F.ctx, &o);
     assert_true(o.resonant);
