@@ -31,7 +31,7 @@ typedef struct {
     double margin, margin_bands; /* design: all excitations */
     double stage_margin, stage_margin_bands; /* the redesigned mesh's harmonics */
     double stage_amp;            /* their largest weighted amplification at rated */
-    char margin_what[160];
+    char margin_what[224];       /* nearest mode of the stage margin; closest mode in bands */
     double amp_max, exposure, dwell;
     int resonant, uncovered;
     int nlopt_evals;

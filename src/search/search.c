@@ -514,6 +514,16 @@ mt_status mt_candidate_analyze(const mt_search_ctx *ctx, const mt_candidate *c, 
     return MT_OK;
 }
 
+static void target_label(const mt_search_ctx *ctx, const mt_excitation_set *set, int t, char *buf, size_t len)
+{
+    const mt_target *T = &set->tgt[t];
+    if (T->origin >= 0)
+        snprintf(buf, len, "%.20s %.12s (%.2f Hz, zeta %.3f)", ctx->ext[T->origin].label,
+                 ctx->ext[T->origin].modes[T->index].label, T->f, T->zeta);
+    else
+        snprintf(buf, len, "model mode %.2f Hz (zeta %.3f)", T->f, T->zeta);
+}
+
 void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
 {
     refine *R = malloc(sizeof *R);
@@ -570,7 +580,7 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
             c->uncovered = a.uncovered;
             /* the redesigned mesh's own harmonics */
             double sm = INFINITY, sb = INFINITY, amp = 0;
-            int be = -1, bt = -1;
+            int be = -1, bt = -1, bbt = -1;
             for (int x = 0; x < set.n_exc; x++) {
                 if (set.exc[x].kind != MT_EXC_MESH || set.exc[x].stage != c->stage || a.nearest[x] < 0)
                     continue;
@@ -579,19 +589,21 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
                     be = x;
                     bt = a.nearest[x];
                 }
-                sb = fmin(sb, a.sep_bands[x]);
+                if (a.sep_bands[x] < sb) {
+                    sb = a.sep_bands[x];
+                    bbt = a.band_tgt[x];
+                }
                 amp = fmax(amp, a.amp[x]);
             }
             c->stage_margin = sm;
             c->stage_margin_bands = sb;
             c->stage_amp = amp;
             if (be >= 0) {
-                const mt_target *T = &set.tgt[bt];
-                if (T->origin >= 0)
-                    snprintf(c->margin_what, sizeof c->margin_what, "%.40s vs %.24s %.16s (%.2f Hz)", set.exc[be].name,
-                             ctx->ext[T->origin].label, ctx->ext[T->origin].modes[T->index].label, T->f);
-                else
-                    snprintf(c->margin_what, sizeof c->margin_what, "%.40s vs model mode %.2f Hz", set.exc[be].name, T->f);
+                char t1n[80], t2n[80];
+                target_label(ctx, &set, bt, t1n, sizeof t1n);
+                target_label(ctx, &set, bbt, t2n, sizeof t2n);
+                snprintf(c->margin_what, sizeof c->margin_what, "%.40s vs %s; closest in bands: %s", set.exc[be].name,
+                         t1n, t2n);
             }
         }
         c->t_modal = mt_clock() - t1;
