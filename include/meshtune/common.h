@@ -3,6 +3,7 @@
 #ifndef MESHTUNE_COMMON_H
 #define MESHTUNE_COMMON_H
 
+#include <stdarg.h>
 #include <stddef.h>
 
 typedef int mt_status;
@@ -44,6 +45,10 @@ mt_status mt_error_set(mt_error *e, mt_status code, const char *fmt, ...)
  * (any may be NULL or 0) and a printf-style message. Returns code. */
 mt_status mt_error_at(mt_error *e, mt_status code, const char *file, const char *path, int line, const char *range,
                       const char *fmt, ...) __attribute__((format(printf, 7, 8)));
+
+/* The same with a va_list, for wrappers that add their own context. */
+mt_status mt_error_vat(mt_error *e, mt_status code, const char *file, const char *path, int line, const char *range,
+                       const char *fmt, va_list ap);
 
 /* Monotonic clock in seconds (for progress and benchmarks). */
 double mt_clock(void);

@@ -65,11 +65,13 @@ void mt_excitation_set_free(mt_excitation_set *s);
 /* Dynamic amplification A(r, zeta) = 1 / sqrt((1 - r^2)^2 + (2 zeta r)^2). */
 double mt_amplification(double r, double zeta);
 
-/* Operating profile on the axis shaft: the config's histogram, or Weibull wind
- * through the speed schedule (cut-in -> min speed, linear to rated at rated wind, held
- * to cut-out), normalized over operating time. to_axis = n_axis / n_reference (the
- * shaft the config's speeds refer to). */
-mt_status mt_profile_build(const mt_gearbox *gb, double to_axis, mt_profile *p, mt_error *err);
+/* Rated speed of a Campbell axis shaft (mt_axis_kind or a stage's output), rpm. */
+double mt_axis_speed(const mt_gearbox *gb, const mt_gearbox_rating *r, int axis);
+
+/* Operating profile on the configured axis shaft: the config's histogram, or Weibull
+ * wind through the speed schedule (cut-in -> min speed, linear to rated at rated wind,
+ * held to cut-out), normalized over operating time. */
+mt_status mt_profile_build(const mt_gearbox *gb, const mt_gearbox_rating *r, mt_profile *p, mt_error *err);
 
 typedef struct {
     double speed, f;               /* axis rpm, Hz */

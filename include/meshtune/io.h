@@ -42,6 +42,9 @@ typedef struct {
     const char *fidelity;
 } mt_campbell_out;
 
+/* "output (generator)", "input (rotor)" or "<stage> output": the Campbell axis shaft. */
+void mt_axis_name(const mt_gearbox *gb, char *buf, size_t len);
+
 mt_status mt_write_campbell_csv(FILE *fp, const mt_campbell_out *c);
 mt_status mt_write_crossings_csv(FILE *fp, const mt_campbell_out *c);
 mt_status mt_write_assessment_md(FILE *fp, const mt_campbell_out *c);

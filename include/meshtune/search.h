@@ -65,11 +65,21 @@ int mt_search_enumerate(const mt_search_ctx *ctx, mt_candidate **out, mt_error *
 /* Refines and evaluates one candidate; never fails: faults become the reason. */
 void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c);
 
-/* The candidate's whole analysis, for plots: gearbox, rating, model, modes,
- * excitations and assessment (caller frees with the matching functions). */
-mt_status mt_candidate_analyze(const mt_search_ctx *ctx, const mt_candidate *c, mt_gearbox *gb, mt_gearbox_rating *r,
-                               mt_model **m, mt_modes **md, mt_excitation_set *set, mt_assessment *a, double *t_eigen,
+/* The candidate's whole analysis: its gearbox, rating, model, modes, excitations
+ * and assessment. */
+typedef struct {
+    mt_gearbox gb;
+    mt_gearbox_rating r;
+    mt_model *m;
+    mt_modes *md;
+    mt_excitation_set set;
+    mt_assessment a;
+} mt_analysis;
+
+/* Allocates *out (NULL on failure); t_eigen (may be NULL) gets the eigen solve's time. */
+mt_status mt_candidate_analyze(const mt_search_ctx *ctx, const mt_candidate *c, mt_analysis **out, double *t_eigen,
                                mt_error *err);
+void mt_analysis_free(mt_analysis *an);
 
 /* Total order (DESIGN.md, Ranking): feasible first, covered before uncovered,
  * hunting-tooth pairs first under the 'penalize' rule, then the objective (default:

@@ -387,7 +387,7 @@ static int cmd_campbell(int argc, char **argv)
         goto done;
     const mt_campbell_cfg *cfg = &p.gb->campbell;
     if (mt_excitations_build(p.gb, p.r, p.m, p.md, p.ext, p.n_ext, cfg, &set, &e) != MT_OK ||
-        mt_profile_build(p.gb, set.rated_axis / p.gb->op.rated_speed, &prof, &e) != MT_OK ||
+        mt_profile_build(p.gb, p.r, &prof, &e) != MT_OK ||
         mt_assess(&set, cfg, &prof, -1, &a, &e) != MT_OK) {
         if (!e.file[0])
             snprintf(e.file, sizeof e.file, "%s", o.config);
@@ -395,12 +395,7 @@ static int cmd_campbell(int argc, char **argv)
         goto done;
     }
     char axis[MT_NAME_LEN + 16];
-    if (cfg->axis == MT_AXIS_OUTPUT)
-        snprintf(axis, sizeof axis, "output (generator)");
-    else if (cfg->axis == MT_AXIS_INPUT)
-        snprintf(axis, sizeof axis, "input (rotor)");
-    else
-        snprintf(axis, sizeof axis, "%s output", p.gb->stages[cfg->axis].name);
+    mt_axis_name(p.gb, axis, sizeof axis);
     mt_campbell_out co = {p.gb, p.md, p.ext, &set, &a, cfg, axis, o.fidelity};
     if (o.out) {
         if (mkdir_p(o.out)) {
@@ -506,35 +501,22 @@ static int plot_candidate(const mt_search_ctx *ctx, const mt_candidate *c, const
     snprintf(d, sizeof d, "%s/%s", dir, sub);
     if (mkdir_p(d))
         return 1;
-    mt_gearbox *gb = malloc(sizeof *gb);
-    mt_gearbox_rating *r = malloc(sizeof *r);
-    mt_model *m = NULL;
-    mt_modes *md = NULL;
-    mt_excitation_set set;
-    mt_assessment a;
+    mt_analysis *an;
     mt_error e;
-    int rc = 0;
-    if (!gb || !r || mt_candidate_analyze(ctx, c, gb, r, &m, &md, &set, &a, NULL, &e) != MT_OK) {
-        fprintf(stderr, "meshtune: %s: analysis failed for the plot\n", c->key);
-        rc = 1;
-    } else {
-        char axis[MT_NAME_LEN + 16];
-        snprintf(axis, sizeof axis, "%s", gb->campbell.axis == MT_AXIS_OUTPUT ? "output (generator)"
-                                           : gb->campbell.axis == MT_AXIS_INPUT ? "input (rotor)"
-                                                                                : gb->stages[gb->campbell.axis].name);
-        snprintf(gb->name, sizeof gb->name, "%.60s", c->key);
-        mt_campbell_out co = {gb, md, ctx->ext, &set, &a, &gb->campbell, axis, fid};
-        if (write_atomic(d, "assessment.md", camp_md, &co) || write_atomic(d, "crossings.csv", camp_cross, &co))
-            rc = 1;
-        else if (mt_plot_campbell(d, &co, &e) != MT_OK)
-            fprintf(stderr, "meshtune: warning: %s\n", e.message);
+    if (mt_candidate_analyze(ctx, c, &an, NULL, &e) != MT_OK) {
+        fprintf(stderr, "meshtune: %s: analysis failed for the plot: %s\n", c->key, e.message);
+        return 1;
     }
-    mt_assessment_free(&a);
-    mt_excitation_set_free(&set);
-    mt_modes_destroy(md);
-    mt_model_destroy(m);
-    free(gb);
-    free(r);
+    int rc = 0;
+    char axis[MT_NAME_LEN + 16];
+    mt_axis_name(&an->gb, axis, sizeof axis);
+    snprintf(an->gb.name, sizeof an->gb.name, "%.60s", c->key);
+    mt_campbell_out co = {&an->gb, an->md, ctx->ext, &an->set, &an->a, &an->gb.campbell, axis, fid};
+    if (write_atomic(d, "assessment.md", camp_md, &co) || write_atomic(d, "crossings.csv", camp_cross, &co))
+        rc = 1;
+    else if (mt_plot_campbell(d, &co, &e) != MT_OK)
+        fprintf(stderr, "meshtune: warning: %s\n", e.message);
+    mt_analysis_free(an);
     return rc;
 }
 

@@ -88,13 +88,20 @@ void mt_error_prefix(mt_error *e, const char *prefix)
 mt_status mt_error_at(mt_error *e, mt_status code, const char *file, const char *path, int line, const char *range,
                       const char *fmt, ...)
 {
+    va_list ap;
+    va_start(ap, fmt);
+    mt_status s = mt_error_vat(e, code, file, path, line, range, fmt, ap);
+    va_end(ap);
+    return s;
+}
+
+mt_status mt_error_vat(mt_error *e, mt_status code, const char *file, const char *path, int line, const char *range,
+                       const char *fmt, va_list ap)
+{
     if (!e)
         return code;
-    va_list ap;
     e->code = code;
-    va_start(ap, fmt);
     vsnprintf(e->message, sizeof e->message, fmt, ap);
-    va_end(ap);
     snprintf(e->file, sizeof e->file, "%s", file ? file : "");
     snprintf(e->path, sizeof e->path, "%s", path ? path : "");
     snprintf(e->range, sizeof e->range, "%s", range ? range : "");

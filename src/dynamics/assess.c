@@ -49,10 +49,12 @@ void mt_assessment_free(mt_assessment *a)
     a->n_cross = 0;
 }
 
-mt_status mt_profile_build(const mt_gearbox *gb, double to_axis, mt_profile *p, mt_error *err)
+mt_status mt_profile_build(const mt_gearbox *gb, const mt_gearbox_rating *r, mt_profile *p, mt_error *err)
 {
     memset(p, 0, sizeof *p);
     const mt_operating *o = &gb->op;
+    /* the config's speeds refer to its reference shaft, whose rated speed is rated_speed */
+    const double to_axis = mt_axis_speed(gb, r, gb->campbell.axis) / o->rated_speed;
     if (!(to_axis > 0.0) || !isfinite(to_axis))
         return mt_error_set(err, MT_EINVAL, "speed ratio %g to the Campbell axis", to_axis);
     if (o->n_bins > 0) {

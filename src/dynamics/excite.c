@@ -30,6 +30,17 @@ mt_family mt_phasing_family(int harmonic, int z_sun, int planets)
     return MT_FAM_PLANET;
 }
 
+double mt_axis_speed(const mt_gearbox *gb, const mt_gearbox_rating *r, int axis)
+{
+    if (axis == MT_AXIS_OUTPUT)
+        return r->generator_speed;
+    if (axis == MT_AXIS_INPUT)
+        return r->rotor_speed;
+    if (axis >= 0 && axis < gb->n_stages)
+        return r->n_out[axis];
+    return NAN;
+}
+
 void mt_excitation_set_free(mt_excitation_set *s)
 {
     free(s->tgt);
@@ -65,14 +76,8 @@ mt_status mt_excitations_build(const mt_gearbox *gb, const mt_gearbox_rating *r,
                                mt_excitation_set *s, mt_error *err)
 {
     memset(s, 0, sizeof *s);
-    double n_axis;
-    if (cfg->axis == MT_AXIS_OUTPUT)
-        n_axis = r->generator_speed;
-    else if (cfg->axis == MT_AXIS_INPUT)
-        n_axis = r->rotor_speed;
-    else if (cfg->axis >= 0 && cfg->axis < gb->n_stages)
-        n_axis = r->n_out[cfg->axis];
-    else
+    double n_axis = mt_axis_speed(gb, r, cfg->axis);
+    if (!isfinite(n_axis))
         return mt_error_set(err, MT_EINVAL, "no shaft %d for the Campbell axis", cfg->axis);
     s->axis_ratio = n_axis / r->generator_speed;
     s->rated_axis = n_axis;

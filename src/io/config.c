@@ -312,12 +312,11 @@ static mt_status bad(ctx *c, const char *path, const char *range, const char *fm
 
 static mt_status bad(ctx *c, const char *path, const char *range, const char *fmt, ...)
 {
-    char msg[MT_MSG_LEN];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    mt_status s_ = mt_error_vat(c->err, MT_ECONFIG, c->file, path, yc_line(c->map, path), range, fmt, ap);
     va_end(ap);
-    return mt_error_at(c->err, MT_ECONFIG, c->file, path, yc_line(c->map, path), range, "%s", msg);
+    return s_;
 }
 
 /* v within [lo, hi] (open ends where asked), else an error with the range. */

@@ -56,12 +56,11 @@ static mt_status fail(mt_error *err, const char *file, int line, const char *ran
 
 static mt_status fail(mt_error *err, const char *file, int line, const char *range, const char *fmt, ...)
 {
-    char msg[MT_MSG_LEN];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    mt_status s_ = mt_error_vat(err, MT_ECONFIG, file, NULL, line, range, fmt, ap);
     va_end(ap);
-    return mt_error_at(err, MT_ECONFIG, file, NULL, line, range, "%s", msg);
+    return s_;
 }
 
 mt_status mt_ext_modes_load(const char *config_file, const mt_ext_source *src, mt_ext_list *out, mt_error *err)

@@ -27,6 +27,17 @@ void mt_target_name(const mt_campbell_out *c, int t, char *buf, size_t len)
     }
 }
 
+void mt_axis_name(const mt_gearbox *gb, char *buf, size_t len)
+{
+    int a = gb->campbell.axis;
+    if (a == MT_AXIS_OUTPUT)
+        snprintf(buf, len, "output (generator)");
+    else if (a == MT_AXIS_INPUT)
+        snprintf(buf, len, "input (rotor)");
+    else
+        snprintf(buf, len, "%.60s output", gb->stages[a].name);
+}
+
 static double sweep_lo(const mt_campbell_out *c)
 {
     return isfinite(c->cfg->speed_min) ? c->cfg->speed_min : c->set->op_min_axis;

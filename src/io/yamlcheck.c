@@ -31,12 +31,11 @@ static mt_status fault(walk *w, const char *path, int line, const char *range, c
 
 static mt_status fault(walk *w, const char *path, int line, const char *range, const char *fmt, ...)
 {
-    char msg[MT_MSG_LEN];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    mt_status s_ = mt_error_vat(w->err, MT_ECONFIG, w->file, path, line, range, fmt, ap);
     va_end(ap);
-    return mt_error_at(w->err, MT_ECONFIG, w->file, path, line, range, "%s", msg);
+    return s_;
 }
 
 static int record(walk *w, const char *path, int line)

@@ -62,11 +62,7 @@ mt_status mt_search_prepare(const mt_gearbox *gb, const mt_gearbox_rating *ratin
     }
     if (!ctx->n_stages)
         return mt_error_set(err, MT_ECONFIG, "the gearbox has no parallel stage to search");
-    double ref = gb->op.reference == MT_REF_OUTPUT ? rating->generator_speed : rating->rotor_speed;
-    double n_axis = gb->campbell.axis == MT_AXIS_OUTPUT  ? rating->generator_speed
-                    : gb->campbell.axis == MT_AXIS_INPUT ? rating->rotor_speed
-                                                         : rating->n_out[gb->campbell.axis];
-    return mt_profile_build(gb, n_axis / ref, &ctx->profile, err);
+    return mt_profile_build(gb, rating, &ctx->profile, err);
 }
 
 static int slot_of(const mt_search_ctx *ctx, int stage)
@@ -492,25 +488,42 @@ static void apply(const mt_search_ctx *ctx, const mt_candidate *c, mt_gearbox *g
         st->centre_tolerance = 1.0; /* a reference is rated where its shifts put it */
 }
 
-mt_status mt_candidate_analyze(const mt_search_ctx *ctx, const mt_candidate *c, mt_gearbox *gb, mt_gearbox_rating *r,
-                               mt_model **m, mt_modes **md, mt_excitation_set *set, mt_assessment *a, double *t_eigen,
+void mt_analysis_free(mt_analysis *an)
+{
+    if (!an)
+        return;
+    mt_assessment_free(&an->a);
+    mt_excitation_set_free(&an->set);
+    mt_modes_destroy(an->md);
+    mt_model_destroy(an->m);
+    free(an);
+}
+
+mt_status mt_candidate_analyze(const mt_search_ctx *ctx, const mt_candidate *c, mt_analysis **out, double *t_eigen,
                                mt_error *err)
 {
-    *m = NULL;
-    *md = NULL;
-    memset(set, 0, sizeof *set);
-    memset(a, 0, sizeof *a);
-    apply(ctx, c, gb);
+    mt_analysis *an = calloc(1, sizeof *an);
+    *out = NULL;
+    if (!an)
+        return mt_error_set(err, MT_ENOMEM, "out of memory");
+    apply(ctx, c, &an->gb);
     mt_status s;
-    if ((s = mt_gearbox_rate(gb, r, err)) || (s = mt_model_from_gearbox(gb, r, ctx->fidelity, &ctx->damping, m, err)))
+    if ((s = mt_gearbox_rate(&an->gb, &an->r, err)) ||
+        (s = mt_model_from_gearbox(&an->gb, &an->r, ctx->fidelity, &ctx->damping, &an->m, err))) {
+        mt_analysis_free(an);
         return s;
+    }
     double t0 = mt_clock();
-    s = mt_modes_solve(*m, &ctx->damping, md, err);
+    s = mt_modes_solve(an->m, &ctx->damping, &an->md, err);
     if (t_eigen)
         *t_eigen = mt_clock() - t0;
-    if (s || (s = mt_excitations_build(gb, r, *m, *md, ctx->ext, ctx->n_ext, &gb->campbell, set, err)) ||
-        (s = mt_assess(set, &gb->campbell, &ctx->profile, c->stage, a, err)))
+    if (s || (s = mt_excitations_build(&an->gb, &an->r, an->m, an->md, ctx->ext, ctx->n_ext, &an->gb.campbell, &an->set,
+                                       err)) ||
+        (s = mt_assess(&an->set, &an->gb.campbell, &ctx->profile, c->stage, &an->a, err))) {
+        mt_analysis_free(an);
         return s;
+    }
+    *out = an;
     return MT_OK;
 }
 
@@ -552,67 +565,56 @@ void mt_candidate_evaluate(const mt_search_ctx *ctx, mt_candidate *c)
     if (!why && ctx->gb->search.hunting == MT_HUNT_REQUIRE && c->gcd != 1)
         why = "not a hunting-tooth pair";
     if (R->ok > 0) {
-        mt_gearbox *gb = malloc(sizeof *gb);
-        mt_gearbox_rating *r = malloc(sizeof *r);
-        mt_model *m = NULL;
-        mt_modes *md = NULL;
-        mt_excitation_set set;
-        mt_assessment a;
+        mt_analysis *an = NULL;
         mt_error e;
         double t1 = mt_clock();
-        memset(&set, 0, sizeof set);
-        memset(&a, 0, sizeof a);
-        if (!gb || !r)
-            why = why ? why : "out of memory";
-        else if (mt_candidate_analyze(ctx, c, gb, r, &m, &md, &set, &a, &c->t_eigen, &e) != MT_OK) {
+        if (mt_candidate_analyze(ctx, c, &an, &c->t_eigen, &e) != MT_OK) {
             snprintf(c->reason, sizeof c->reason, "analysis failed: %.60s", e.message);
             why = c->reason;
         } else {
+            const mt_gearbox_rating *r = &an->r;
+            const mt_excitation_set *sp = &an->set;
+            const mt_assessment *ap = &an->a;
             for (int q = 0; q < r->n_meshes; q++)
                 if (r->mesh[q].stage == c->stage)
                     c->f_mesh = r->mesh[q].mesh_frequency;
-            c->margin = a.margin;
-            c->margin_bands = a.margin_bands;
-            c->amp_max = a.amp_max;
-            c->exposure = a.exposure;
-            c->dwell = a.dwell;
-            c->resonant = a.resonant;
-            c->uncovered = a.uncovered;
+            c->margin = ap->margin;
+            c->margin_bands = ap->margin_bands;
+            c->amp_max = ap->amp_max;
+            c->exposure = ap->exposure;
+            c->dwell = ap->dwell;
+            c->resonant = ap->resonant;
+            c->uncovered = ap->uncovered;
             /* the redesigned mesh's own harmonics */
             double sm = INFINITY, sb = INFINITY, amp = 0;
             int be = -1, bt = -1, bbt = -1;
-            for (int x = 0; x < set.n_exc; x++) {
-                if (set.exc[x].kind != MT_EXC_MESH || set.exc[x].stage != c->stage || a.nearest[x] < 0)
+            for (int x = 0; x < sp->n_exc; x++) {
+                if (sp->exc[x].kind != MT_EXC_MESH || sp->exc[x].stage != c->stage || ap->nearest[x] < 0)
                     continue;
-                if (a.sep[x] < sm) {
-                    sm = a.sep[x];
+                if (ap->sep[x] < sm) {
+                    sm = ap->sep[x];
                     be = x;
-                    bt = a.nearest[x];
+                    bt = ap->nearest[x];
                 }
-                if (a.sep_bands[x] < sb) {
-                    sb = a.sep_bands[x];
-                    bbt = a.band_tgt[x];
+                if (ap->sep_bands[x] < sb) {
+                    sb = ap->sep_bands[x];
+                    bbt = ap->band_tgt[x];
                 }
-                amp = fmax(amp, a.amp[x]);
+                amp = fmax(amp, ap->amp[x]);
             }
             c->stage_margin = sm;
             c->stage_margin_bands = sb;
             c->stage_amp = amp;
             if (be >= 0) {
                 char t1n[80], t2n[80];
-                target_label(ctx, &set, bt, t1n, sizeof t1n);
-                target_label(ctx, &set, bbt, t2n, sizeof t2n);
-                snprintf(c->margin_what, sizeof c->margin_what, "%.40s vs %s; closest in bands: %s", set.exc[be].name,
+                target_label(ctx, sp, bt, t1n, sizeof t1n);
+                target_label(ctx, sp, bbt, t2n, sizeof t2n);
+                snprintf(c->margin_what, sizeof c->margin_what, "%.40s vs %s; closest in bands: %s", sp->exc[be].name,
                          t1n, t2n);
             }
         }
         c->t_modal = mt_clock() - t1;
-        mt_assessment_free(&a);
-        mt_excitation_set_free(&set);
-        mt_modes_destroy(md);
-        mt_model_destroy(m);
-        free(gb);
-        free(r);
+        mt_analysis_free(an);
     }
     c->feasible = why == NULL;
     if (why && why != c->reason)

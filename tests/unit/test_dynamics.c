@@ -87,7 +87,7 @@ static void crossing_speeds(void **st)
     mt_profile p;
     mt_assessment a;
     mt_error e;
-    assert_int_equal(mt_profile_build(&c.gb, 1.0, &p, &e), MT_OK);
+    assert_int_equal(mt_profile_build(&c.gb, &c.r, &p, &e), MT_OK);
     assert_int_equal(mt_assess(&c.set, &cfg, &p, -1, &a, &e), MT_OK);
     int seen = 0;
     for (int k = 0; k < a.n_cross; k++) {
@@ -210,10 +210,12 @@ static void weibull_profile(void **st)
 {
     (void)st;
     mt_gearbox gb;
+    static mt_gearbox_rating r;
     mt_error e;
     mt_profile p;
     assert_int_equal(mt_config_load("configs/wt1700.yaml", &gb, &e), MT_OK);
-    assert_int_equal(mt_profile_build(&gb, 1.0, &p, &e), MT_OK);
+    assert_int_equal(mt_gearbox_rate(&gb, &r, &e), MT_OK);
+    assert_int_equal(mt_profile_build(&gb, &r, &p, &e), MT_OK); /* axis = output, the config's reference */
     double sum = 0;
     for (int b = 0; b < p.n; b++) {
         sum += p.share[b];
